@@ -1,0 +1,296 @@
+//! Integration of a hybrid model over one communication step, with event location.
+//!
+//! A model is a set of discrete modes with a smooth right-hand side inside each mode
+//! ([`Hybrid`]). Within a step the mode is frozen; sign changes of mode-specific event
+//! indicators are located on the dense output, the model's event iteration picks the next mode
+//! and projects the state, and integration restarts keeping the step-size hint. The step lands
+//! exactly on its end time.
+//!
+//! # Why our own integrator and not a crate
+//! Measured before the project started (`numerics.md`): the general ODE crates did not fit.
+//! `differential-equations`' DOPRI5 costs 3-4x a focused one through per-call setup and heap
+//! vectors, and its implicit methods aborted on impact transients; `diffsol` allocates and
+//! pulls in nalgebra and faer; `ode_solvers` has no root finding; `russell_ode` needs a system
+//! BLAS. Inside `fmi2DoStep` we need an integrator that allocates nothing, locates events on
+//! its dense output, restarts cheaply after an event, and whose whole state is plain data so
+//! that an FMU state is a copy. [`dopri5::Dopri5`] with [`advance`] is that, in a few hundred
+//! lines.
+
+pub mod dopri5;
+pub mod events;
+
+pub use dopri5::{Dopri5, Rhs};
+pub use events::Indicators;
+
+/// Event indicators a mode may use.
+pub const MAX_INDICATORS: usize = 8;
+/// Events allowed in one communication step before the chatter guard acts.
+pub const MAX_EVENTS_PER_STEP: usize = 64;
+/// Passes of the event iteration at one instant before it is declared non-convergent.
+const MAX_MODE_PASSES: usize = 10;
+
+/// A failed step, with the message for the importer's log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepError {
+    pub message: String,
+}
+
+impl StepError {
+    pub fn new(message: impl Into<String>) -> StepError {
+        StepError {
+            message: message.into(),
+        }
+    }
+}
+
+/// A mode change, by mode names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Transition {
+    pub from: &'static str,
+    pub to: &'static str,
+}
+
+/// A mode change at an instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    pub t: f64,
+    pub transition: Transition,
+}
+
+/// What happened during one communication step: the events (for `logEvents`) and whether the
+/// chatter guard had to act.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    events: [Event; MAX_EVENTS_PER_STEP],
+    len: usize,
+    /// The chatter guard acted: too many events, or an event iteration that did not settle.
+    pub chatter: Option<ChatterGuard>,
+}
+
+/// Why and where the chatter guard chose a mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChatterGuard {
+    pub t: f64,
+    pub reason: &'static str,
+    pub mode: &'static str,
+}
+
+impl Default for StepReport {
+    fn default() -> Self {
+        StepReport {
+            events: [Event {
+                t: 0.0,
+                transition: Transition { from: "", to: "" },
+            }; MAX_EVENTS_PER_STEP],
+            len: 0,
+            chatter: None,
+        }
+    }
+}
+
+impl StepReport {
+    pub fn clear(&mut self) {
+        self.len = 0;
+        self.chatter = None;
+    }
+
+    pub fn events(&self) -> &[Event] {
+        &self.events[..self.len]
+    }
+
+    fn push(&mut self, event: Event) -> bool {
+        if self.len == MAX_EVENTS_PER_STEP {
+            return false;
+        }
+        self.events[self.len] = event;
+        self.len += 1;
+        true
+    }
+}
+
+/// A hybrid model: a smooth right-hand side per mode, event indicators per mode, and the event
+/// iteration that chooses the mode.
+pub trait Hybrid<const N: usize>: Rhs<N> {
+    /// Event indicators of the current mode; a sign change means the mode must be re-decided.
+    fn indicators(&self, t: f64, x: &[f64; N]) -> Indicators;
+
+    /// One pass of the event iteration at an instant: decide the mode valid at `(t, x)` from
+    /// the current one, projecting `x` where the new mode requires it (for example merging
+    /// speeds on lock). `None` when the current mode holds.
+    fn next_mode(&mut self, t: f64, x: &mut [f64; N]) -> Result<Option<Transition>, StepError>;
+
+    /// Chatter guard: events are coming too fast. Choose the physically plausible mode at
+    /// `(t, x)` and return its name; the rest of the step runs in it without events.
+    fn settle(&mut self, t: f64, x: &mut [f64; N]) -> &'static str;
+}
+
+/// Runs the event iteration at `t` until the mode holds. `false` if it did not settle.
+fn iterate<S: Hybrid<N>, const N: usize>(
+    sys: &mut S,
+    t: f64,
+    x: &mut [f64; N],
+    report: &mut StepReport,
+) -> Result<bool, StepError> {
+    let mut change: Option<Transition> = None;
+    for _ in 0..MAX_MODE_PASSES {
+        match sys.next_mode(t, x)? {
+            None => {
+                if let Some(transition) = change {
+                    return Ok(report.push(Event { t, transition }));
+                }
+                return Ok(true);
+            }
+            Some(tr) => {
+                change = Some(Transition {
+                    from: change.map_or(tr.from, |c| c.from),
+                    to: tr.to,
+                });
+            }
+        }
+    }
+    Ok(false)
+}
+
+/// Integrates `sys` from `(t, x)` to `t_end`: an event iteration first (inputs may have
+/// changed at the communication point), then steps with event location. On return `t` is
+/// exactly `t_end`. No heap allocation.
+pub fn advance<S: Hybrid<N>, const N: usize>(
+    sys: &mut S,
+    solver: &mut Dopri5<N>,
+    t: &mut f64,
+    x: &mut [f64; N],
+    t_end: f64,
+    report: &mut StepReport,
+) -> Result<(), StepError> {
+    report.clear();
+    // The inputs may have changed: the stored derivative is stale.
+    solver.restart();
+    let mut detect = iterate(sys, *t, x, report)?;
+    if !detect {
+        guard(sys, *t, x, report, "the event iteration did not settle");
+    }
+    let mut g0 = sys.indicators(*t, x);
+    while *t < t_end {
+        let step = solver.step_towards(sys, *t, x, t_end)?;
+        if detect {
+            let g1 = sys.indicators(step.t, &step.x);
+            let dense = solver.dense();
+            let at = |s: f64| sys.indicators(s, &dense.at(s));
+            if let Some((_, te)) = events::first_crossing(*t, &g0, step.t, &g1, at) {
+                *x = dense.at(te);
+                *t = te;
+                solver.restart();
+                if !iterate(sys, *t, x, report)? {
+                    guard(sys, *t, x, report, "too many events in one step");
+                    detect = false;
+                }
+                g0 = sys.indicators(*t, x);
+                continue;
+            }
+            g0 = g1;
+        }
+        *t = step.t;
+        *x = step.x;
+    }
+    Ok(())
+}
+
+fn guard<S: Hybrid<N>, const N: usize>(
+    sys: &mut S,
+    t: f64,
+    x: &mut [f64; N],
+    report: &mut StepReport,
+    reason: &'static str,
+) {
+    let mode = sys.settle(t, x);
+    report.chatter = Some(ChatterGuard { t, reason, mode });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ball bouncing with restitution `e` under gravity: a Zeno system whose bounce times
+    /// accumulate at `t_inf = t1 (1 + e) / (1 - e)`.
+    #[derive(Clone, Copy)]
+    struct Ball {
+        e: f64,
+        resting: bool,
+    }
+    impl Rhs<2> for Ball {
+        fn derivatives(&self, _t: f64, x: &[f64; 2], dx: &mut [f64; 2]) {
+            dx[0] = if self.resting { 0.0 } else { x[1] };
+            dx[1] = if self.resting { 0.0 } else { -9.81 };
+        }
+    }
+    impl Hybrid<2> for Ball {
+        fn indicators(&self, _t: f64, x: &[f64; 2]) -> Indicators {
+            if self.resting {
+                Indicators::NONE
+            } else {
+                Indicators::from_slice(&[x[0]])
+            }
+        }
+        fn next_mode(
+            &mut self,
+            _t: f64,
+            x: &mut [f64; 2],
+        ) -> Result<Option<Transition>, StepError> {
+            if !self.resting && x[0] <= 0.0 && x[1] < 0.0 {
+                // The bounce happens at the floor: project onto it.
+                *x = [0.0, -self.e * x[1]];
+                return Ok(Some(Transition {
+                    from: "falling",
+                    to: "rising",
+                }));
+            }
+            Ok(None)
+        }
+        fn settle(&mut self, _t: f64, x: &mut [f64; 2]) -> &'static str {
+            self.resting = true;
+            *x = [0.0, 0.0];
+            "resting"
+        }
+    }
+
+    fn solver() -> Dopri5<2> {
+        Dopri5::new(1e-8, [1e-10, 1e-10], [true, true])
+    }
+
+    #[test]
+    fn first_bounce_located_exactly() {
+        // Dropped from 1 m: the ball reaches the floor at sqrt(2 / 9.81) s.
+        let mut ball = Ball {
+            e: 0.8,
+            resting: false,
+        };
+        let (mut t, mut x, mut s, mut r) = (0.0, [1.0, 0.0], solver(), StepReport::default());
+        advance(&mut ball, &mut s, &mut t, &mut x, 0.5, &mut r).unwrap();
+        assert_eq!(t, 0.5);
+        let t1 = (2.0 / 9.81_f64).sqrt();
+        assert_eq!(r.events().len(), 1);
+        assert!((r.events()[0].t - t1).abs() < 1e-12, "{}", r.events()[0].t);
+        // After the bounce: v = 0.8 * g t1 upward, decelerating.
+        let v = 0.8 * 9.81 * t1 - 9.81 * (0.5 - t1);
+        assert!((x[1] - v).abs() < 1e-9, "{} vs {v}", x[1]);
+    }
+
+    #[test]
+    fn zeno_accumulation_is_guarded() {
+        let mut ball = Ball {
+            e: 0.9,
+            resting: false,
+        };
+        let (mut t, mut x, mut s, mut r) = (0.0, [1.0, 0.0], solver(), StepReport::default());
+        // The bounces accumulate at t1 (1 + e) / (1 - e) = 19 t1 = 8.58 s; one step over it
+        // must end, with the guard acting after MAX_EVENTS_PER_STEP bounces.
+        advance(&mut ball, &mut s, &mut t, &mut x, 10.0, &mut r).unwrap();
+        assert_eq!(t, 10.0);
+        assert_eq!(r.events().len(), MAX_EVENTS_PER_STEP);
+        let guard = r.chatter.expect("the guard acted");
+        assert_eq!(guard.mode, "resting");
+        let t_inf = 19.0 * (2.0 / 9.81_f64).sqrt();
+        assert!(guard.t < t_inf && guard.t > 0.99 * t_inf, "{}", guard.t);
+        assert_eq!(x, [0.0, 0.0]);
+    }
+}
