@@ -291,8 +291,7 @@ fn dense_from<const N: usize>(
         r[1][i] = dy;
         r[2][i] = bspl;
         r[3][i] = dy - h * k7[i] - bspl;
-        r[4][i] =
-            h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
     }
     Dense { t0, h, r }
 }

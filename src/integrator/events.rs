@@ -147,7 +147,10 @@ mod tests {
     fn earliest_of_several_and_unarmed_zero_start() {
         let g = |t: f64| Indicators::from_slice(&[0.8 - t, 0.3 - t, t]);
         let (i, t) = first_crossing(0.0, &g(0.0), 1.0, &g(1.0), g).unwrap();
-        assert_eq!(i, 1, "the third indicator starts at zero and moves away from it");
+        assert_eq!(
+            i, 1,
+            "the third indicator starts at zero and moves away from it"
+        );
         assert!((t - 0.3).abs() < 1e-13);
     }
 

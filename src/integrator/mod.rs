@@ -124,8 +124,9 @@ pub trait Hybrid<const N: usize>: Rhs<N> {
     fn settle(&mut self, t: f64, x: &mut [f64; N]) -> &'static str;
 }
 
-/// Runs the event iteration at `t` until the mode holds. `false` if it did not settle.
-fn iterate<S: Hybrid<N>, const N: usize>(
+/// Runs the event iteration at `t` until the mode holds, recording the mode change in
+/// `report`. `false` if it did not settle (or the report is full).
+pub fn event_iteration<S: Hybrid<N>, const N: usize>(
     sys: &mut S,
     t: f64,
     x: &mut [f64; N],
@@ -165,7 +166,7 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
     report.clear();
     // The inputs may have changed: the stored derivative is stale.
     solver.restart();
-    let mut detect = iterate(sys, *t, x, report)?;
+    let mut detect = event_iteration(sys, *t, x, report)?;
     if !detect {
         guard(sys, *t, x, report, "the event iteration did not settle");
     }
@@ -180,7 +181,7 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
                 *x = dense.at(te);
                 *t = te;
                 solver.restart();
-                if !iterate(sys, *t, x, report)? {
+                if !event_iteration(sys, *t, x, report)? {
                     guard(sys, *t, x, report, "too many events in one step");
                     detect = false;
                 }

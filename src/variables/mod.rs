@@ -156,7 +156,11 @@ impl Meta {
     }
     /// A fixed Enumeration parameter.
     pub const fn enum_parameter(e: &'static EnumType) -> Meta {
-        Meta::new(Causality::Parameter, Variability::Fixed, Kind::Enumeration(e))
+        Meta::new(
+            Causality::Parameter,
+            Variability::Fixed,
+            Kind::Enumeration(e),
+        )
     }
     /// The same parameter, but tunable between steps.
     pub const fn tunable(mut self) -> Meta {
@@ -404,7 +408,11 @@ impl<S: Default + 'static> VariableTable<S> {
     pub fn name(&self, vr: u32) -> Option<String> {
         let loc = self.by_vr.get(usize::try_from(vr).ok()?)?;
         let field = &self.fields[usize::from(loc.field)];
-        Some(field.shape.element_name(field.name, usize::from(loc.element)))
+        Some(
+            field
+                .shape
+                .element_name(field.name, usize::from(loc.element)),
+        )
     }
 
     /// Reads the scalar value of `vr` from `vars`.

@@ -1,0 +1,974 @@
+//! The exported FMI 2.0 functions (FMI 2.0 sections 2.1 and 4.2), every one of them,
+//! Model Exchange included: some importers resolve all symbols at load time.
+//!
+//! Each function only converts its C arguments and calls the instance inside the panic guard
+//! of [`ffi::with_instance`]; the rules live in [`crate::instance`]. Signatures use the
+//! bindgen types of the official headers (`fmi-sys`), and `tests/signatures.rs` checks each
+//! against its `fmi2XxxTYPE` typedef.
+
+#![allow(non_snake_case)]
+
+use std::ffi::c_char;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::ptr;
+
+use fmi_sys::fmi2::*;
+
+use super::ffi::{self, c_str, required, slice, slice_mut, with_instance};
+use super::logger::Logger;
+use crate::instance::Status;
+use crate::instance::lifecycle::Function;
+use crate::variables::Value;
+
+/// Turns an argument conversion error into a logged `fmi2Error` of `$f`.
+macro_rules! arg {
+    ($comp:expr, $f:expr, $conversion:expr) => {
+        match $conversion {
+            Ok(value) => value,
+            Err(message) => return Err($comp.reject($f, &message)),
+        }
+    };
+}
+
+const ERROR: fmi2Status = fmi2Status_fmi2Error;
+
+fn flag(b: fmi2Boolean) -> bool {
+    b != 0
+}
+
+fn boolean(b: bool) -> fmi2Boolean {
+    fmi2Boolean::from(b)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inquiry (FMI 2.0 section 2.1.4)
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2SetDebugLogging` (FMI 2.0 section 2.1.5).
+///
+/// # Safety
+/// FMI 2.0 calling conventions: `c` from `fmi2Instantiate`, `categories` holds `nCategories`
+/// strings.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    let f = Function::SetDebugLogging;
+    // SAFETY: FMI calling conventions, see above.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let list = arg!(comp, f, slice(categories, nCategories, "categories"));
+            let mut names = Vec::with_capacity(list.len());
+            for (i, &p) in list.iter().enumerate() {
+                match arg!(comp, f, c_str(p, "categories entry")) {
+                    Some(name) => names.push(name),
+                    None => return Err(comp.reject(f, &format!("categories[{i}] is NULL"))),
+                }
+            }
+            comp.set_debug_logging(flag(loggingOn), &names)
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Creation and destruction (FMI 2.0 section 2.1.5)
+
+/// `fmi2Instantiate`: checks the callbacks, the instance name, `fmuType` and the GUID; returns
+/// NULL with a log message on failure.
+///
+/// # Safety
+/// FMI 2.0 calling conventions: string arguments are NULL or NUL-terminated, `functions` is
+/// NULL or points to a callback structure that outlives the instance.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let _ = visible; // nothing to show
+    // SAFETY: FMI calling conventions, see above.
+    let body = || unsafe {
+        instantiate(
+            instanceName,
+            fmuType,
+            fmuGUID,
+            fmuResourceLocation,
+            functions,
+            loggingOn,
+        )
+    };
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or(ptr::null_mut())
+}
+
+/// # Safety
+/// As for [`fmi2Instantiate`].
+unsafe fn instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    // SAFETY: FMI calling conventions.
+    let Some(functions) = (unsafe { functions.as_ref() }) else {
+        // Without the callback structure there is no logger to say why.
+        return ptr::null_mut();
+    };
+    // SAFETY: FMI calling conventions.
+    let name = unsafe { c_str(instance_name, "instanceName") };
+    let shown = match &name {
+        Ok(Some(n)) if !n.is_empty() => (*n).to_owned(),
+        _ => "fmi2Instantiate".to_owned(),
+    };
+    let log = Logger::new(
+        functions.logger,
+        functions.componentEnvironment,
+        std::ffi::CString::new(shown).unwrap_or_default(),
+        flag(logging_on),
+    );
+    let fail = |message: String| {
+        log.error(&format!("fmi2Instantiate: {message}"));
+        ptr::null_mut()
+    };
+    match name {
+        Err(m) => return fail(m),
+        Ok(None) => return fail("instanceName is NULL; it must be a non-empty string".into()),
+        Ok(Some("")) => return fail("instanceName is empty; it must be a non-empty string".into()),
+        Ok(Some(_)) => {}
+    }
+    if fmu_type != fmi2Type_fmi2CoSimulation {
+        return fail(format!(
+            "fmuType = {fmu_type} is not supported: this FMU implements Co-Simulation \
+             (fmi2CoSimulation = {}) only",
+            fmi2Type_fmi2CoSimulation
+        ));
+    }
+    // SAFETY: FMI calling conventions.
+    let guid = match unsafe { c_str(guid, "fmuGUID") } {
+        Err(m) => return fail(m),
+        Ok(None) => return fail("fmuGUID is NULL".into()),
+        Ok(Some(g)) => g,
+    };
+    // The FMU has no resources; the location is accepted in any form (or NULL) and not used.
+    // SAFETY: FMI calling conventions.
+    if let Ok(Some(location)) = unsafe { c_str(resource_location, "fmuResourceLocation") } {
+        log.log(
+            Status::Ok,
+            super::logger::Category::All,
+            &format!("fmi2Instantiate: fmuResourceLocation = {location} (not used)"),
+        );
+    }
+    match crate::models::instantiate(guid, log.clone()) {
+        Ok(component) => ffi::into_handle(component),
+        Err(m) => fail(m),
+    }
+}
+
+/// `fmi2FreeInstance`: works in every state; NULL is ignored.
+///
+/// # Safety
+/// `c` is NULL or from `fmi2Instantiate` and is not used afterwards.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // SAFETY: the caller's contract.
+    let _ = catch_unwind(|| unsafe { ffi::free_handle(c) });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Initialization, termination, reset (FMI 2.0 section 2.1.6)
+
+/// `fmi2SetupExperiment`: tolerance for the internal integrator, start time, optional stop
+/// time.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    let tol = flag(toleranceDefined).then_some(tolerance);
+    let stop = flag(stopTimeDefined).then_some(stopTime);
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, Function::SetupExperiment, |comp| {
+            comp.setup_experiment(tol, startTime, stop)
+        })
+    }
+}
+
+/// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, Function::EnterInitializationMode, |comp| {
+            comp.enter_initialization_mode()
+        })
+    }
+}
+
+/// `fmi2ExitInitializationMode`: validates the parameters and computes the initial state.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, Function::ExitInitializationMode, |comp| {
+            comp.exit_initialization_mode()
+        })
+    }
+}
+
+/// `fmi2Terminate`: values stay readable.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, Function::Terminate, |comp| comp.terminate()) }
+}
+
+/// `fmi2Reset`: back to the state right after instantiation.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, Function::Reset, |comp| comp.reset()) }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Getting and setting variable values (FMI 2.0 section 2.1.7)
+
+/// Shared body of the numeric getters.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+unsafe fn get_values<T>(
+    c: fmi2Component,
+    f: Function,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    convert: impl Fn(Value) -> T,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let vr = arg!(comp, f, slice(vr, nvr, "vr"));
+            let out = arg!(comp, f, slice_mut(value, nvr, "value"));
+            comp.get(f, vr, &mut |i, v| out[i] = convert(v))
+        })
+    }
+}
+
+/// Shared body of the numeric setters.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+unsafe fn set_values<T: Copy>(
+    c: fmi2Component,
+    f: Function,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    convert: impl Fn(T) -> Value,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let vr = arg!(comp, f, slice(vr, nvr, "vr"));
+            let values = arg!(comp, f, slice(value, nvr, "value"));
+            comp.set(f, vr, &|i| convert(values[i]))
+        })
+    }
+}
+
+fn as_real(v: Value) -> fmi2Real {
+    match v {
+        Value::Real(x) => x,
+        _ => unreachable!("base type checked"),
+    }
+}
+
+fn as_integer(v: Value) -> fmi2Integer {
+    match v {
+        Value::Integer(x) => x,
+        _ => unreachable!("base type checked"),
+    }
+}
+
+fn as_boolean(v: Value) -> fmi2Boolean {
+    match v {
+        Value::Boolean(x) => boolean(x),
+        _ => unreachable!("base type checked"),
+    }
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { get_values(c, Function::GetReal, vr, nvr, value, as_real) }
+}
+
+/// `fmi2GetInteger` (Integer and Enumeration variables).
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { get_values(c, Function::GetInteger, vr, nvr, value, as_integer) }
+}
+
+/// `fmi2GetBoolean`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { get_values(c, Function::GetBoolean, vr, nvr, value, as_boolean) }
+}
+
+/// `fmi2GetString`: these FMUs have no String variables.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    let f = Function::GetString;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let vr = arg!(comp, f, slice(vr, nvr, "vr"));
+            let out = arg!(comp, f, slice_mut(value, nvr, "value"));
+            comp.get_string(vr, out)
+        })
+    }
+}
+
+/// `fmi2SetReal`.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { set_values(c, Function::SetReal, vr, nvr, value, Value::Real) }
+}
+
+/// `fmi2SetInteger` (Integer and Enumeration variables).
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { set_values(c, Function::SetInteger, vr, nvr, value, Value::Integer) }
+}
+
+/// `fmi2SetBoolean`: any nonzero value is true.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        set_values(c, Function::SetBoolean, vr, nvr, value, |b| {
+            Value::Boolean(flag(b))
+        })
+    }
+}
+
+/// `fmi2SetString`: these FMUs have no String variables.
+///
+/// # Safety
+/// `vr` and `value` hold `nvr` elements.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    let f = Function::SetString;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let vr = arg!(comp, f, slice(vr, nvr, "vr"));
+            arg!(comp, f, slice(value, nvr, "value"));
+            comp.set_string(vr)
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// FMU state (FMI 2.0 section 2.1.8): not provided yet (canGetAndSetFMUstate="false").
+
+const NO_FMU_STATE: &str = "FMU state is not supported by this version of the FMU \
+                            (canGetAndSetFMUstate=\"false\", canSerializeFMUstate=\"false\")";
+
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+unsafe fn no_fmu_state(c: fmi2Component, f: Function) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, f, |comp| Err(comp.reject(f, NO_FMU_STATE))) }
+}
+
+/// `fmi2GetFMUstate`: not supported yet.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let _ = FMUstate;
+    // SAFETY: the caller's contract.
+    unsafe { no_fmu_state(c, Function::GetFmuState) }
+}
+
+/// `fmi2SetFMUstate`: not supported yet.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    let _ = FMUstate;
+    // SAFETY: the caller's contract.
+    unsafe { no_fmu_state(c, Function::SetFmuState) }
+}
+
+/// `fmi2FreeFMUstate`: not supported yet.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let _ = FMUstate;
+    // SAFETY: the caller's contract.
+    unsafe { no_fmu_state(c, Function::FreeFmuState) }
+}
+
+/// `fmi2SerializedFMUstateSize`: not supported yet.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    let _ = (FMUstate, size);
+    // SAFETY: the caller's contract.
+    unsafe { no_fmu_state(c, Function::SerializedFmuStateSize) }
+}
+
+/// `fmi2SerializeFMUstate`: not supported yet.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    let _ = (FMUstate, serializedState, size);
+    // SAFETY: the caller's contract.
+    unsafe { no_fmu_state(c, Function::SerializeFmuState) }
+}
+
+/// `fmi2DeSerializeFMUstate`: not supported yet.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let _ = (serializedState, size, FMUstate);
+    // SAFETY: the caller's contract.
+    unsafe { no_fmu_state(c, Function::DeSerializeFmuState) }
+}
+
+/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative="false"`).
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    let _ = (
+        vUnknown_ref,
+        nUnknown,
+        vKnown_ref,
+        nKnown,
+        dvKnown,
+        dvUnknown,
+    );
+    let f = Function::GetDirectionalDerivative;
+    let why = "directional derivatives are not provided (providesDirectionalDerivative=\"false\")";
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, f, |comp| Err(comp.reject(f, why))) }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange (FMI 2.0 chapter 3): exported, but this FMU declares Co-Simulation only.
+
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+unsafe fn model_exchange(c: fmi2Component, name: &str) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        ffi::with_logger(c, |log| {
+            log.error(&format!(
+                "{name}: this FMU implements Co-Simulation only; Model Exchange functions \
+                 cannot be used"
+            ));
+        });
+    }
+    ERROR
+}
+
+/// `fmi2EnterEventMode`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2EnterEventMode") }
+}
+
+/// `fmi2NewDiscreteStates`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    let _ = fmi2eventInfo;
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2NewDiscreteStates") }
+}
+
+/// `fmi2EnterContinuousTimeMode`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2EnterContinuousTimeMode") }
+}
+
+/// `fmi2CompletedIntegratorStep`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    let _ = (
+        noSetFMUStatePriorToCurrentPoint,
+        enterEventMode,
+        terminateSimulation,
+    );
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2CompletedIntegratorStep") }
+}
+
+/// `fmi2SetTime`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    let _ = time;
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2SetTime") }
+}
+
+/// `fmi2SetContinuousStates`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    let _ = (x, nx);
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2SetContinuousStates") }
+}
+
+/// `fmi2GetDerivatives`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    let _ = (derivatives, nx);
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2GetDerivatives") }
+}
+
+/// `fmi2GetEventIndicators`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    let _ = (eventIndicators, ni);
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2GetEventIndicators") }
+}
+
+/// `fmi2GetContinuousStates`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    let _ = (x, nx);
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2GetContinuousStates") }
+}
+
+/// `fmi2GetNominalsOfContinuousStates`: Model Exchange, not available.
+///
+/// # Safety
+/// `c` NULL or from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    let _ = (x_nominal, nx);
+    // SAFETY: the caller's contract.
+    unsafe { model_exchange(c, "fmi2GetNominalsOfContinuousStates") }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Co-Simulation (FMI 2.0 chapter 4)
+
+/// `fmi2SetRealInputDerivatives`: not used (`canInterpolateInputs="false"`).
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let _ = (vr, nvr, order, value);
+    let f = Function::SetRealInputDerivatives;
+    let why = "input derivatives are not used: inputs are held constant over a step \
+               (canInterpolateInputs=\"false\")";
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, f, |comp| Err(comp.reject(f, why))) }
+}
+
+/// `fmi2GetRealOutputDerivatives`: not provided (`maxOutputDerivativeOrder="0"`).
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let _ = (vr, nvr, order, value);
+    let f = Function::GetRealOutputDerivatives;
+    let why = "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")";
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, f, |comp| Err(comp.reject(f, why))) }
+}
+
+/// `fmi2DoStep`: advances from `currentCommunicationPoint` (the FMU's time) by
+/// `communicationStepSize`, landing exactly on the sum. Synchronous.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    // No FMU state history is kept, so there is nothing to free.
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, Function::DoStep, |comp| {
+            comp.do_step(currentCommunicationPoint, communicationStepSize)
+        })
+    }
+}
+
+/// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { with_instance(c, Function::CancelStep, |_| Ok(Status::Ok)) }
+}
+
+#[allow(non_upper_case_globals)] // bindgen's names for the C enumerators
+fn status_kind(s: fmi2StatusKind) -> String {
+    match s {
+        fmi2StatusKind_fmi2DoStepStatus => "fmi2DoStepStatus".into(),
+        fmi2StatusKind_fmi2PendingStatus => "fmi2PendingStatus".into(),
+        fmi2StatusKind_fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime".into(),
+        fmi2StatusKind_fmi2Terminated => "fmi2Terminated".into(),
+        other => format!("{other} (not an fmi2StatusKind)"),
+    }
+}
+
+/// The answer for status kinds a getter does not provide: `fmi2Discard` with the reason.
+fn not_provided(
+    comp: &mut dyn crate::instance::Component,
+    f: Function,
+    s: fmi2StatusKind,
+) -> Status {
+    let what = status_kind(s);
+    comp.logger().log(
+        Status::Discard,
+        super::logger::Category::StatusWarning,
+        &format!(
+            "{}: status kind {what} is not provided by this function (steps are synchronous; \
+             fmi2GetRealStatus answers fmi2LastSuccessfulTime, fmi2GetBooleanStatus answers \
+             fmi2Terminated)",
+            f.name()
+        ),
+    );
+    Status::Discard
+}
+
+/// `fmi2GetStatus`: no kind applies to synchronous steps.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    let f = Function::GetStatus;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            arg!(comp, f, required(value, "value"));
+            Err(not_provided(comp, f, s))
+        })
+    }
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let f = Function::GetRealStatus;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let out = arg!(comp, f, required(value, "value"));
+            if s != fmi2StatusKind_fmi2LastSuccessfulTime {
+                return Err(not_provided(comp, f, s));
+            }
+            *out = comp.last_successful_time();
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2GetIntegerStatus`: no integer status exists.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    let f = Function::GetIntegerStatus;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            arg!(comp, f, required(value, "value"));
+            Err(not_provided(comp, f, s))
+        })
+    }
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (the FMU never asks to end the simulation).
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    let f = Function::GetBooleanStatus;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let out = arg!(comp, f, required(value, "value"));
+            if s != fmi2StatusKind_fmi2Terminated {
+                return Err(not_provided(comp, f, s));
+            }
+            *out = boolean(false);
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2GetStringStatus`: no string status exists (`fmi2PendingStatus` needs asynchronous
+/// steps).
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    let f = Function::GetStringStatus;
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            arg!(comp, f, required(value, "value"));
+            Err(not_provided(comp, f, s))
+        })
+    }
+}

@@ -1,0 +1,184 @@
+//! Conversions at the C boundary: handles to instances, C arrays to slices, C strings to
+//! `&str`, and the panic guard every entry point runs inside.
+
+use std::ffi::{CStr, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use fmi_sys::fmi2::{fmi2Component, fmi2Status};
+
+use crate::instance::lifecycle::Function;
+use crate::instance::{Component, Outcome, Status};
+
+/// Marks a live handle; cleared when the instance is freed.
+const MAGIC: u64 = u64::from_be_bytes(*b"clutchFM");
+
+/// What an `fmi2Component` points to.
+struct Handle {
+    magic: u64,
+    component: Box<dyn Component>,
+}
+
+/// Gives the importer ownership of a new instance.
+pub fn into_handle(component: Box<dyn Component>) -> fmi2Component {
+    let handle = Box::new(Handle {
+        magic: MAGIC,
+        component,
+    });
+    Box::into_raw(handle).cast::<c_void>()
+}
+
+/// The handle behind `c`: `None` for NULL and (as far as can be told) for pointers that are
+/// not live instances of this library.
+///
+/// # Safety
+/// `c` is NULL or a pointer returned by [`into_handle`] and not yet freed.
+unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut Handle> {
+    // SAFETY: by the contract above, a non-NULL `c` points to a live `Handle`.
+    let h = unsafe { c.cast::<Handle>().as_mut() }?;
+    (h.magic == MAGIC).then_some(h)
+}
+
+/// Frees the instance behind `c` (NULL is ignored).
+///
+/// # Safety
+/// As for [`handle`]; `c` is not used again.
+pub unsafe fn free_handle(c: fmi2Component) {
+    // SAFETY: the caller's contract.
+    if let Some(h) = unsafe { handle(c) } {
+        h.magic = 0;
+        // SAFETY: `c` came from `Box::into_raw` in `into_handle` and is freed only once.
+        drop(unsafe { Box::from_raw(c.cast::<Handle>()) });
+    }
+}
+
+/// Runs `body` on the instance behind `c` after checking that `function` is allowed in its
+/// current state, inside a panic guard: a panic is logged, poisons the instance and returns
+/// `fmi2Fatal`. A NULL or unknown handle gives `fmi2Error` (there is no logger to tell).
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn with_instance(
+    c: fmi2Component,
+    function: Function,
+    body: impl FnOnce(&mut dyn Component) -> Outcome,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    let Some(h) = (unsafe { handle(c) }) else {
+        return Status::Error.to_fmi();
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        h.component.enter(function)?;
+        body(h.component.as_mut())
+    }));
+    match result {
+        Ok(Ok(status) | Err(status)) => status.to_fmi(),
+        Err(panic) => {
+            h.component.poison();
+            let what = panic_message(panic.as_ref());
+            h.component.logger().log(
+                Status::Fatal,
+                super::logger::Category::StatusError,
+                &format!(
+                    "{}: internal error ({what}); the instance is unusable, free it",
+                    function.name()
+                ),
+            );
+            Status::Fatal.to_fmi()
+        }
+    }
+}
+
+/// Like [`with_instance`] for functions that need no state check (Model Exchange functions of
+/// a co-simulation-only FMU): logs through the instance if there is one.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn with_logger(c: fmi2Component, body: impl FnOnce(&super::logger::Logger)) {
+    // SAFETY: the caller's contract.
+    if let Some(h) = unsafe { handle(c) } {
+        let _ = catch_unwind(AssertUnwindSafe(|| body(h.component.logger())));
+    }
+}
+
+pub fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = panic.downcast_ref::<&str>() {
+        (*s).to_owned()
+    } else if let Some(s) = panic.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "panic".to_owned()
+    }
+}
+
+/// Largest array an importer may pass: far above any real use (the FMUs have a few hundred
+/// variables), far below lengths that would wrap address arithmetic.
+const MAX_LEN: usize = 1 << 24;
+
+fn check_len(len: usize, arg: &str) -> Result<(), String> {
+    if len > MAX_LEN {
+        return Err(format!(
+            "{arg} has length {len}, more than the limit {MAX_LEN}"
+        ));
+    }
+    Ok(())
+}
+
+/// The `len` elements at `ptr`. `len == 0` gives an empty slice whatever `ptr` is; NULL with
+/// `len > 0` is an error naming the argument.
+///
+/// # Safety
+/// A non-NULL `ptr` points to `len` valid elements that outlive the returned slice.
+pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, arg: &str) -> Result<&'a [T], String> {
+    if len == 0 {
+        return Ok(&[]);
+    }
+    check_len(len, arg)?;
+    if ptr.is_null() {
+        return Err(format!("{arg} is NULL but its length is {len}"));
+    }
+    // SAFETY: the caller's contract; `ptr` is non-NULL and `len` is bounded.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
+}
+
+/// Mutable version of [`slice`].
+///
+/// # Safety
+/// As for [`slice`], and no other reference to the elements exists.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, arg: &str) -> Result<&'a mut [T], String> {
+    if len == 0 {
+        return Ok(&mut []);
+    }
+    check_len(len, arg)?;
+    if ptr.is_null() {
+        return Err(format!("{arg} is NULL but its length is {len}"));
+    }
+    // SAFETY: the caller's contract; `ptr` is non-NULL and `len` is bounded.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+}
+
+/// A C string argument as UTF-8: `None` for NULL.
+///
+/// # Safety
+/// A non-NULL `ptr` is a NUL-terminated string that outlives the result.
+pub unsafe fn c_str<'a>(
+    ptr: *const std::ffi::c_char,
+    arg: &str,
+) -> Result<Option<&'a str>, String> {
+    if ptr.is_null() {
+        return Ok(None);
+    }
+    // SAFETY: the caller's contract.
+    let s = unsafe { CStr::from_ptr(ptr) };
+    s.to_str()
+        .map(Some)
+        .map_err(|_| format!("{arg} is not valid UTF-8: {}", s.to_string_lossy()))
+}
+
+/// A required (non-NULL) output pointer argument.
+///
+/// # Safety
+/// A non-NULL `ptr` points to writable storage of a `T` that outlives the result.
+pub unsafe fn required<'a, T>(ptr: *mut T, arg: &str) -> Result<&'a mut T, String> {
+    // SAFETY: the caller's contract.
+    unsafe { ptr.as_mut() }.ok_or_else(|| format!("{arg} is NULL"))
+}

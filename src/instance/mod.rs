@@ -1,0 +1,542 @@
+//! The generic instance: life-cycle state, variable values, experiment set-up and the model,
+//! behind the FMI calls. [`crate::fmi`] turns C arguments into Rust values and calls the
+//! [`Component`] methods here; this module enforces the calling sequence, the variable rules
+//! and the messages, and the model ([`Model`]) does the physics.
+
+pub mod lifecycle;
+
+use std::ffi::c_char;
+
+use fmi_sys::fmi2;
+
+use crate::fmi::logger::{Category, Logger};
+use crate::integrator::StepReport;
+use crate::model_description::Description;
+use crate::variables::{BaseType, Causality, Slot, Value, Variability};
+use lifecycle::{Function, State};
+
+/// The status an FMI function returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+impl Status {
+    pub fn to_fmi(self) -> fmi2::fmi2Status {
+        match self {
+            Status::Ok => fmi2::fmi2Status_fmi2OK,
+            Status::Warning => fmi2::fmi2Status_fmi2Warning,
+            Status::Discard => fmi2::fmi2Status_fmi2Discard,
+            Status::Error => fmi2::fmi2Status_fmi2Error,
+            Status::Fatal => fmi2::fmi2Status_fmi2Fatal,
+        }
+    }
+}
+
+/// Result of an instance method: the status to return, after the message has been logged.
+pub type Outcome = Result<Status, Status>;
+
+/// The experiment set up by `fmi2SetupExperiment`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experiment {
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// Relative tolerance of the internal integrator.
+    pub tolerance: f64,
+}
+
+/// Relative tolerance when the importer gives none (numerics.md).
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+/// The range a requested tolerance is clamped to: below 1e-12 round-off dominates, above 1e-2
+/// event location and energy bookkeeping become meaningless.
+const TOLERANCE_RANGE: (f64, f64) = (1e-12, 1e-2);
+
+impl Default for Experiment {
+    fn default() -> Self {
+        Experiment {
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: DEFAULT_TOLERANCE,
+        }
+    }
+}
+
+/// Relative time comparison used for communication points (numerics.md: about
+/// `1e-12 max(1, |t|)`, never an absolute tolerance).
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A clutch model behind the generic instance.
+pub trait Model: Sized + Clone + 'static {
+    /// The model's variables (inputs, parameters, outputs), declared with
+    /// [`crate::model_variables!`].
+    type Vars: Default + Clone + 'static;
+
+    /// The model description, computed once.
+    fn description() -> &'static Description<Self::Vars>;
+
+    /// Validates the parameters and inputs and sets up the state at the start time
+    /// (`fmi2ExitInitializationMode`). The error names the parameter, its value and the rule.
+    fn initialize(vars: &Self::Vars, experiment: &Experiment) -> Result<Self, String>;
+
+    /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
+    /// message and leaves the model unchanged.
+    fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
+
+    /// Advances to `t_end` with the inputs in `vars` held constant.
+    fn do_step(
+        &mut self,
+        vars: &Self::Vars,
+        t_end: f64,
+        report: &mut StepReport,
+    ) -> Result<(), String>;
+
+    /// Current time of the model.
+    fn time(&self) -> f64;
+
+    /// Writes every output into `vars`.
+    fn write_outputs(&self, vars: &mut Self::Vars);
+
+    /// Integrator statistics (accepted, rejected steps) for `logAll`.
+    fn statistics(&self) -> (u64, u64);
+}
+
+/// The FMI calls on an instance, with C arguments already turned into Rust values.
+pub trait Component {
+    fn logger(&self) -> &Logger;
+    /// Marks the instance unusable after a panic was caught inside it.
+    fn poison(&mut self);
+    /// Checks that `function` may be called now; logs and returns the error otherwise.
+    fn enter(&mut self, function: Function) -> Result<(), Status>;
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome;
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Outcome;
+    fn enter_initialization_mode(&mut self) -> Outcome;
+    fn exit_initialization_mode(&mut self) -> Outcome;
+    fn terminate(&mut self) -> Outcome;
+    fn reset(&mut self) -> Outcome;
+
+    fn get(&mut self, function: Function, vr: &[u32], out: &mut dyn FnMut(usize, Value))
+    -> Outcome;
+    fn set(&mut self, function: Function, vr: &[u32], value: &dyn Fn(usize) -> Value) -> Outcome;
+    fn get_string(&mut self, vr: &[u32], out: &mut [*const c_char]) -> Outcome;
+    fn set_string(&mut self, vr: &[u32]) -> Outcome;
+
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome;
+    fn last_successful_time(&self) -> f64;
+
+    /// Rejects the call: logs `function: message` and returns `fmi2Error` (bad arguments, or a
+    /// capability this FMU does not declare).
+    fn reject(&mut self, function: Function, message: &str) -> Status;
+}
+
+/// One instance of model `M`. Everything but the logger is plain data.
+pub struct Instance<M: Model> {
+    log: Logger,
+    state: State,
+    vars: M::Vars,
+    experiment: Experiment,
+    model: Option<M>,
+    report: StepReport,
+    last_successful_time: f64,
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(log: Logger) -> Instance<M> {
+        Instance {
+            log,
+            state: State::Instantiated,
+            vars: M::Vars::default(),
+            experiment: Experiment::default(),
+            model: None,
+            report: StepReport::default(),
+            last_successful_time: 0.0,
+        }
+    }
+
+    fn fail(&mut self, function: Function, message: &str) -> Status {
+        self.log.error(&format!("{}: {message}", function.name()));
+        Status::Error
+    }
+
+    /// Fails the call and moves the instance to the Error state (the simulation cannot go on
+    /// without fmi2Reset; the variable values stay readable).
+    fn fail_into_error(&mut self, function: Function, message: &str) -> Status {
+        self.state = State::Error;
+        self.fail(function, message)
+    }
+
+    fn info(&self, function: Function, message: impl FnOnce() -> String) {
+        if self.log.enabled(Category::All) {
+            let text = format!("{}: {}", function.name(), message());
+            self.log.log(Status::Ok, Category::All, &text);
+        }
+    }
+
+    fn table(&self) -> &'static crate::variables::VariableTable<M::Vars> {
+        &M::description().table
+    }
+
+    /// Checks that `vr` exists, has base type `base`, and (when setting) may be set now.
+    fn check_vr(&self, vr: u32, base: BaseType, setting: bool) -> Result<(), String> {
+        let table = self.table();
+        let Some(field) = table.field(vr) else {
+            return Err(format!(
+                "value reference {vr} does not exist (this FMU has value references 0 to {})",
+                table.len() - 1
+            ));
+        };
+        let name = table.name(vr).unwrap_or_default();
+        let actual = field.meta.kind.base_type();
+        if actual != base {
+            return Err(format!(
+                "value reference {vr} is {name}, a {} variable; use the {} function for it",
+                actual.name(),
+                actual.name()
+            ));
+        }
+        if !setting {
+            return Ok(());
+        }
+        let allowed = match (field.meta.causality, field.meta.variability, self.state) {
+            (Causality::Output, _, _) => {
+                return Err(format!(
+                    "{name} (value reference {vr}) is an output and cannot be set"
+                ));
+            }
+            (_, _, State::Instantiated | State::InitializationMode) => true,
+            (Causality::Input, _, State::StepComplete) => true,
+            (Causality::Parameter, Variability::Tunable, State::StepComplete) => true,
+            _ => false,
+        };
+        if !allowed {
+            return Err(format!(
+                "{name} (value reference {vr}) is a fixed parameter: it can be set only before \
+                 fmi2ExitInitializationMode, not in state {}",
+                self.state
+            ));
+        }
+        Ok(())
+    }
+
+    /// Outputs as they would be after initialization with the current values (reading outputs
+    /// during initialization mode).
+    fn preview_outputs(&mut self) -> Result<(), String> {
+        let model = M::initialize(&self.vars, &self.experiment)?;
+        model.write_outputs(&mut self.vars);
+        Ok(())
+    }
+
+    /// A NaN or infinite input is rejected before the step; the message names it.
+    fn check_inputs(&self) -> Result<(), String> {
+        let table = self.table();
+        for field in table.fields() {
+            if field.meta.causality != Causality::Input {
+                continue;
+            }
+            if let Slot::Real(values) = (field.slot)(&self.vars) {
+                if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+                    return Err(format!(
+                        "input {} is {v}; inputs must be finite numbers",
+                        field.name
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<M: Model> Component for Instance<M> {
+    fn logger(&self) -> &Logger {
+        &self.log
+    }
+
+    fn poison(&mut self) {
+        self.state = State::Fatal;
+    }
+
+    fn enter(&mut self, function: Function) -> Result<(), Status> {
+        if function.allowed_in().contains(self.state) {
+            return Ok(());
+        }
+        if self.state == State::Fatal {
+            self.log.log(
+                Status::Fatal,
+                Category::StatusError,
+                &format!(
+                    "{}: the instance is unusable after a fatal error; only fmi2FreeInstance \
+                     may be called",
+                    function.name()
+                ),
+            );
+            return Err(Status::Fatal);
+        }
+        let allowed = function.allowed_in().list();
+        let rule = if allowed.is_empty() {
+            "it is allowed in no state: fmi2DoStep is synchronous, so no step is ever in \
+             progress"
+                .to_owned()
+        } else {
+            format!("it is allowed in {}", allowed.join(", "))
+        };
+        Err(self.fail(
+            function,
+            &format!("illegal call in state {}; {rule}", self.state),
+        ))
+    }
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
+        self.log
+            .set_debug_logging(on, categories)
+            .map_err(|m| self.fail(Function::SetDebugLogging, &m))?;
+        Ok(Status::Ok)
+    }
+
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Outcome {
+        let f = Function::SetupExperiment;
+        if !start.is_finite() {
+            return Err(self.fail(f, &format!("startTime = {start} must be a finite number")));
+        }
+        if let Some(stop) = stop {
+            if !stop.is_finite() || stop < start {
+                return Err(self.fail(
+                    f,
+                    &format!("stopTime = {stop} must be finite and not before startTime = {start}"),
+                ));
+            }
+        }
+        let mut status = Status::Ok;
+        let tolerance = match tolerance {
+            None => DEFAULT_TOLERANCE,
+            Some(tol) if !(tol.is_finite() && tol > 0.0) => {
+                return Err(self.fail(f, &format!("tolerance = {tol} must be a positive number")));
+            }
+            Some(tol) => {
+                let (lo, hi) = TOLERANCE_RANGE;
+                let used = tol.clamp(lo, hi);
+                if used != tol {
+                    self.log.warning(&format!(
+                        "{}: tolerance = {tol:e} is outside [{lo:e}, {hi:e}]; using {used:e}",
+                        f.name()
+                    ));
+                    status = Status::Warning;
+                }
+                used
+            }
+        };
+        self.experiment = Experiment {
+            start_time: start,
+            stop_time: stop,
+            tolerance,
+        };
+        self.info(f, || format!("{:?}", self.experiment));
+        Ok(status)
+    }
+
+    fn enter_initialization_mode(&mut self) -> Outcome {
+        self.state = State::InitializationMode;
+        Ok(Status::Ok)
+    }
+
+    fn exit_initialization_mode(&mut self) -> Outcome {
+        let f = Function::ExitInitializationMode;
+        self.check_inputs()
+            .map_err(|m| self.fail_into_error(f, &m))?;
+        let model =
+            M::initialize(&self.vars, &self.experiment).map_err(|m| self.fail_into_error(f, &m))?;
+        model.write_outputs(&mut self.vars);
+        self.last_successful_time = model.time();
+        self.model = Some(model);
+        self.state = State::StepComplete;
+        self.info(f, || {
+            format!("initialized at t = {}", self.last_successful_time)
+        });
+        Ok(Status::Ok)
+    }
+
+    fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        Ok(Status::Ok)
+    }
+
+    fn reset(&mut self) -> Outcome {
+        self.state = State::Instantiated;
+        self.vars = M::Vars::default();
+        self.experiment = Experiment::default();
+        self.model = None;
+        self.report = StepReport::default();
+        self.last_successful_time = 0.0;
+        Ok(Status::Ok)
+    }
+
+    fn get(
+        &mut self,
+        function: Function,
+        vr: &[u32],
+        out: &mut dyn FnMut(usize, Value),
+    ) -> Outcome {
+        let base = match function {
+            Function::GetReal => BaseType::Real,
+            Function::GetInteger => BaseType::Integer,
+            _ => BaseType::Boolean,
+        };
+        for &r in vr {
+            self.check_vr(r, base, false)
+                .map_err(|m| self.fail(function, &m))?;
+        }
+        let reads_outputs = vr.iter().any(|&r| {
+            self.table()
+                .field(r)
+                .is_some_and(|f| f.meta.causality == Causality::Output)
+        });
+        if self.state == State::InitializationMode && reads_outputs {
+            self.preview_outputs().map_err(|m| {
+                self.fail(function, &format!("outputs cannot be computed yet: {m}"))
+            })?;
+        }
+        let table = self.table();
+        for (i, &r) in vr.iter().enumerate() {
+            out(i, table.get(&self.vars, r).expect("checked above"));
+        }
+        Ok(Status::Ok)
+    }
+
+    fn set(&mut self, function: Function, vr: &[u32], value: &dyn Fn(usize) -> Value) -> Outcome {
+        let base = match function {
+            Function::SetReal => BaseType::Real,
+            Function::SetInteger => BaseType::Integer,
+            _ => BaseType::Boolean,
+        };
+        for &r in vr {
+            self.check_vr(r, base, true)
+                .map_err(|m| self.fail(function, &m))?;
+        }
+        let table = self.table();
+        let tunes = self.state == State::StepComplete
+            && vr.iter().any(|&r| {
+                table
+                    .field(r)
+                    .is_some_and(|f| f.meta.causality == Causality::Parameter)
+            });
+        let mut next = if tunes { Some(self.vars.clone()) } else { None };
+        let target = next.as_mut().unwrap_or(&mut self.vars);
+        for (i, &r) in vr.iter().enumerate() {
+            table.set(target, r, value(i)).expect("checked above");
+        }
+        if let Some(next) = next {
+            let model = self.model.as_mut().expect("a model exists in StepComplete");
+            if let Err(m) = model.retune(&next) {
+                return Err(self.fail(function, &format!("rejected, nothing changed: {m}")));
+            }
+            self.vars = next;
+        }
+        Ok(Status::Ok)
+    }
+
+    fn get_string(&mut self, vr: &[u32], _out: &mut [*const c_char]) -> Outcome {
+        match vr.first() {
+            None => Ok(Status::Ok),
+            Some(&r) => {
+                let m = self
+                    .check_vr(r, BaseType::String, false)
+                    .expect_err("this FMU has no String variables");
+                Err(self.fail(Function::GetString, &m))
+            }
+        }
+    }
+
+    fn set_string(&mut self, vr: &[u32]) -> Outcome {
+        match vr.first() {
+            None => Ok(Status::Ok),
+            Some(&r) => {
+                let m = self
+                    .check_vr(r, BaseType::String, true)
+                    .expect_err("this FMU has no String variables");
+                Err(self.fail(Function::SetString, &m))
+            }
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        let f = Function::DoStep;
+        let now = self.last_successful_time;
+        if !t.is_finite() || !same_time(t, now) {
+            return Err(self.fail(
+                f,
+                &format!(
+                    "currentCommunicationPoint = {t} is not the FMU's time {now}; steps must \
+                     continue from the last communication point"
+                ),
+            ));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(self.fail(f, &format!("communicationStepSize = {h} must be positive")));
+        }
+        let t_end = t + h;
+        if let Some(stop) = self.experiment.stop_time {
+            if t_end > stop && !same_time(t_end, stop) {
+                return Err(self.fail(
+                    f,
+                    &format!("the step to t = {t_end} goes past stopTime = {stop} set in fmi2SetupExperiment"),
+                ));
+            }
+        }
+        if let Err(m) = self.check_inputs() {
+            return Err(self.fail_into_error(f, &m));
+        }
+        let model = self.model.as_mut().expect("a model exists in StepComplete");
+        if let Err(m) = model.do_step(&self.vars, t_end, &mut self.report) {
+            return Err(self.fail_into_error(f, &m));
+        }
+        model.write_outputs(&mut self.vars);
+        self.last_successful_time = t_end;
+        let (accepted, rejected) = model.statistics();
+        if self.log.enabled(Category::Events) {
+            for e in self.report.events() {
+                self.log.log(
+                    Status::Ok,
+                    Category::Events,
+                    &format!(
+                        "t = {:.12}: {} -> {}",
+                        e.t, e.transition.from, e.transition.to
+                    ),
+                );
+            }
+        }
+        self.info(f, || {
+            format!("t = {t_end}: {accepted} accepted, {rejected} rejected integrator steps so far")
+        });
+        if let Some(guard) = self.report.chatter {
+            self.log.warning(&format!(
+                "fmi2DoStep: at t = {}: {}; chose mode {} for the rest of the step",
+                guard.t, guard.reason, guard.mode
+            ));
+            return Ok(Status::Warning);
+        }
+        Ok(Status::Ok)
+    }
+
+    fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    fn reject(&mut self, function: Function, message: &str) -> Status {
+        self.fail(function, message)
+    }
+}

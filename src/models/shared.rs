@@ -1,0 +1,159 @@
+//! What both clutch models share at the interface: the enumeration types of `interface.md`
+//! and the parameter checks whose messages name the parameter, its value and the rule.
+
+use crate::variables::EnumType;
+
+pub static SHIFT_LINKAGE_MODEL: EnumType = EnumType {
+    name: "ShiftLinkageModel",
+    description: "How the shift linkage applies the engagement",
+    items: &[
+        (
+            "PhysicalSignal",
+            "normal force (Cone) or linkage position (Dog) from an input",
+        ),
+        (
+            "ConservingPort",
+            "shift linkage driven by a force input, with its position as output",
+        ),
+    ],
+};
+
+pub static FRICTION_MODEL: EnumType = EnumType {
+    name: "FrictionModel",
+    description: "Parameterization of the friction coefficients",
+    items: &[
+        ("Fixed", "fixed kinetic and static coefficients"),
+        (
+            "VelocityDependent",
+            "kinetic coefficient from a table over |slip|",
+        ),
+        (
+            "TemperatureDependent",
+            "coefficients from tables over temperature (thermal port)",
+        ),
+        (
+            "TemperatureVelocityDependent",
+            "kinetic coefficient from a table over temperature and |slip| (thermal port)",
+        ),
+    ],
+};
+
+pub static INTERPOLATION: EnumType = EnumType {
+    name: "Interpolation",
+    description: "Table interpolation method",
+    items: &[
+        ("Linear", "piecewise linear"),
+        ("Smooth", "modified Akima (makima)"),
+    ],
+};
+
+pub static EXTRAPOLATION: EnumType = EnumType {
+    name: "Extrapolation",
+    description: "Table extrapolation method",
+    items: &[
+        ("Linear", "continue with the end slope"),
+        ("Nearest", "hold the end value"),
+        ("Error", "fail the step outside the table"),
+    ],
+};
+
+pub static INITIAL_STATE: EnumType = EnumType {
+    name: "InitialState",
+    description: "Clutch state at the start",
+    items: &[
+        ("Unlocked", "slipping or free"),
+        ("Locked", "shafts locked together"),
+    ],
+};
+
+pub static LINKAGE_TRAVEL_DIRECTION: EnumType = EnumType {
+    name: "LinkageTravelDirection",
+    description: "Which shift linkage displacement engages the clutch",
+    items: &[
+        ("Positive", "positive displacement engages"),
+        ("Negative", "negative displacement engages"),
+    ],
+};
+
+/// An enumeration parameter's value as its item index (0-based), or the error naming it.
+pub fn item(name: &str, e: &EnumType, value: i32) -> Result<usize, String> {
+    match e.item_name(value) {
+        Some(_) => Ok(usize::try_from(value - 1).expect("item values start at 1")),
+        None => Err(format!(
+            "{name} ({value}) must be one of the {} values 1 to {}",
+            e.name,
+            e.items.len()
+        )),
+    }
+}
+
+/// `name (value) must be ...` checks of Real parameters.
+pub fn finite(name: &str, v: f64) -> Result<f64, String> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{name} ({v}) must be a finite number"))
+    }
+}
+
+pub fn positive(name: &str, v: f64) -> Result<f64, String> {
+    if finite(name, v)? > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{name} ({v}) must be greater than 0"))
+    }
+}
+
+pub fn non_negative(name: &str, v: f64) -> Result<f64, String> {
+    if finite(name, v)? >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{name} ({v}) must be greater than or equal to 0"))
+    }
+}
+
+/// `a > b` for two parameters.
+pub fn greater(a_name: &str, a: f64, b_name: &str, b: f64) -> Result<(), String> {
+    if a > b {
+        Ok(())
+    } else {
+        Err(format!(
+            "{a_name} ({a}) must be greater than {b_name} ({b})"
+        ))
+    }
+}
+
+/// Tells that a configuration exists in the interface but not yet in this version.
+pub fn not_available(name: &str, e: &EnumType, value: i32) -> String {
+    format!(
+        "{name} = {} ({value}) is not available yet in this version of the FMU; use {}",
+        e.item_name(value).unwrap_or("?"),
+        e.items[0].0
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_parameter_value_and_rule() {
+        assert_eq!(
+            greater("mu_static", 0.2, "mu_kinetic", 0.3).unwrap_err(),
+            "mu_static (0.2) must be greater than mu_kinetic (0.3)"
+        );
+        assert_eq!(
+            positive("J_B", 0.0).unwrap_err(),
+            "J_B (0) must be greater than 0"
+        );
+        assert_eq!(
+            non_negative("c_visc", f64::NAN).unwrap_err(),
+            "c_visc (NaN) must be a finite number"
+        );
+        assert_eq!(
+            item("friction_model", &FRICTION_MODEL, 5).unwrap_err(),
+            "friction_model (5) must be one of the FrictionModel values 1 to 4"
+        );
+        assert_eq!(item("initial_state", &INITIAL_STATE, 2), Ok(1));
+    }
+}

@@ -1,0 +1,156 @@
+//! The Fundamental Friction Clutch state machine (cone.md section 3): modes Slipping-,
+//! Locked, Slipping+ and the decision between them at an instant.
+//!
+//! The mode is a discrete state: within a mode the friction sign is fixed and the right-hand
+//! side is smooth (numerics.md, "What works"). Simscape's virtual "Wait" state is the event
+//! iteration that calls [`next_mode`] until the mode holds.
+
+/// Mode of a friction clutch; the sign convention is that of the slip `w = w_follower - w_base`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClutchMode {
+    /// Slipping with `w < 0`: friction drives the follower forward.
+    SlipNegative,
+    Locked,
+    /// Slipping with `w > 0`: friction holds the follower back.
+    SlipPositive,
+}
+
+impl ClutchMode {
+    /// The `mode` output: -1, 0, +1 (as Simscape's mode port).
+    pub fn output(self) -> i32 {
+        match self {
+            ClutchMode::SlipNegative => -1,
+            ClutchMode::Locked => 0,
+            ClutchMode::SlipPositive => 1,
+        }
+    }
+
+    /// Slip direction of a slipping mode (0 when locked).
+    pub fn sign(self) -> f64 {
+        f64::from(self.output())
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ClutchMode::SlipNegative => "Slipping-",
+            ClutchMode::Locked => "Locked",
+            ClutchMode::SlipPositive => "Slipping+",
+        }
+    }
+
+    /// The slipping mode for slip `w` (Slipping+ at exactly zero).
+    pub fn slipping(w: f64) -> ClutchMode {
+        if w < 0.0 {
+            ClutchMode::SlipNegative
+        } else {
+            ClutchMode::SlipPositive
+        }
+    }
+}
+
+/// What the mode decision needs at an instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Slip `w_follower - w_base`.
+    pub w: f64,
+    /// Static friction limit `tau_S >= 0`: locked torque range `[-tau_S, tau_S]`.
+    pub tau_s: f64,
+    /// The clutch transmits friction torque (normal force and kinetic torque positive).
+    pub engaged: bool,
+    /// Torque on the follower that would keep the shafts locked.
+    pub tau_req: f64,
+}
+
+/// One pass of the event iteration: the mode that holds at this instant given the current one,
+/// or `None` if the current one holds.
+///
+/// - Locked unlocks when `tau_req` leaves `[-tau_S, tau_S]`: above it the follower lags
+///   (Slipping-), below it it leads (Slipping+).
+/// - Slipping locks when the clutch is engaged, `|w| <= w_tol` and `|tau_req| <= tau_S`.
+/// - Slipping that reached or passed `w = 0` without locking continues into the direction the
+///   torques drive it (the opposite slip direction when `|tau_req| > tau_S`; no dwell).
+pub fn next_mode(mode: ClutchMode, c: &Contact, w_tol: f64) -> Option<ClutchMode> {
+    let holds = c.tau_req.abs() <= c.tau_s;
+    let next = match mode {
+        ClutchMode::Locked if c.tau_req > c.tau_s => ClutchMode::SlipNegative,
+        ClutchMode::Locked if c.tau_req < -c.tau_s => ClutchMode::SlipPositive,
+        ClutchMode::Locked => ClutchMode::Locked,
+        _ if c.engaged && holds && c.w.abs() <= w_tol => ClutchMode::Locked,
+        slipping if c.w * slipping.sign() > 0.0 => slipping,
+        // At or past w = 0: the torques decide the direction; none acting keeps it.
+        slipping => match c.tau_req {
+            t if t > 0.0 => ClutchMode::SlipNegative,
+            t if t < 0.0 => ClutchMode::SlipPositive,
+            _ if c.w != 0.0 => ClutchMode::slipping(c.w),
+            _ => slipping,
+        },
+    };
+    (next != mode).then_some(next)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ClutchMode::*;
+    use super::*;
+
+    fn contact(w: f64, tau_s: f64, tau_req: f64) -> Contact {
+        Contact {
+            w,
+            tau_s,
+            engaged: tau_s > 0.0,
+            tau_req,
+        }
+    }
+
+    #[test]
+    fn locked_holds_inside_the_static_range_and_unlocks_outside() {
+        assert_eq!(next_mode(Locked, &contact(0.0, 10.0, 9.9), 1e-3), None);
+        assert_eq!(next_mode(Locked, &contact(0.0, 10.0, 10.0), 1e-3), None);
+        assert_eq!(
+            next_mode(Locked, &contact(0.0, 10.0, 10.1), 1e-3),
+            Some(SlipNegative)
+        );
+        assert_eq!(
+            next_mode(Locked, &contact(0.0, 10.0, -10.1), 1e-3),
+            Some(SlipPositive)
+        );
+    }
+
+    #[test]
+    fn dropping_the_normal_force_unlocks_under_load() {
+        assert_eq!(
+            next_mode(Locked, &contact(0.0, 0.0, 1e-9), 1e-3),
+            Some(SlipNegative)
+        );
+        assert_eq!(next_mode(Locked, &contact(0.0, 0.0, 0.0), 1e-3), None);
+    }
+
+    #[test]
+    fn slipping_locks_only_when_engaged_slow_and_within_the_limit() {
+        assert_eq!(
+            next_mode(SlipPositive, &contact(5e-4, 10.0, 3.0), 1e-3),
+            Some(Locked)
+        );
+        assert_eq!(
+            next_mode(SlipPositive, &contact(2e-3, 10.0, 3.0), 1e-3),
+            None
+        );
+        let free = Contact {
+            engaged: false,
+            ..contact(5e-4, 10.0, 3.0)
+        };
+        assert_eq!(next_mode(SlipPositive, &free, 1e-3), None);
+    }
+
+    #[test]
+    fn passing_zero_without_lock_reverses_without_dwell() {
+        // numerics.md F5: tau_req = -40 beyond tau_S = 6: Slipping- continues into Slipping+.
+        assert_eq!(
+            next_mode(SlipNegative, &contact(1e-15, 6.0, -40.0), 1e-3),
+            Some(SlipPositive)
+        );
+        // Disengaged, no torque: the direction of the slip decides.
+        let free = contact(-1e-15, 0.0, 0.0);
+        assert_eq!(next_mode(SlipPositive, &free, 1e-3), Some(SlipNegative));
+    }
+}

@@ -1,0 +1,4 @@
+//! Physics shared by the clutch models.
+
+pub mod friction;
+pub mod shafts;
