@@ -244,13 +244,13 @@ impl<M: Model> Instance<M> {
             if field.meta.causality != Causality::Input {
                 continue;
             }
-            if let Slot::Real(values) = (field.slot)(&self.vars) {
-                if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-                    return Err(format!(
-                        "input {} is {v}; inputs must be finite numbers",
-                        field.name
-                    ));
-                }
+            if let Slot::Real(values) = (field.slot)(&self.vars)
+                && let Some(v) = values.iter().find(|v| !v.is_finite())
+            {
+                return Err(format!(
+                    "input {} is {v}; inputs must be finite numbers",
+                    field.name
+                ));
             }
         }
         Ok(())
@@ -313,13 +313,13 @@ impl<M: Model> Component for Instance<M> {
         if !start.is_finite() {
             return Err(self.fail(f, &format!("startTime = {start} must be a finite number")));
         }
-        if let Some(stop) = stop {
-            if !stop.is_finite() || stop < start {
-                return Err(self.fail(
-                    f,
-                    &format!("stopTime = {stop} must be finite and not before startTime = {start}"),
-                ));
-            }
+        if let Some(stop) = stop
+            && (!stop.is_finite() || stop < start)
+        {
+            return Err(self.fail(
+                f,
+                &format!("stopTime = {stop} must be finite and not before startTime = {start}"),
+            ));
         }
         let mut status = Status::Ok;
         let tolerance = match tolerance {
@@ -489,13 +489,17 @@ impl<M: Model> Component for Instance<M> {
             return Err(self.fail(f, &format!("communicationStepSize = {h} must be positive")));
         }
         let t_end = t + h;
-        if let Some(stop) = self.experiment.stop_time {
-            if t_end > stop && !same_time(t_end, stop) {
-                return Err(self.fail(
-                    f,
-                    &format!("the step to t = {t_end} goes past stopTime = {stop} set in fmi2SetupExperiment"),
-                ));
-            }
+        if let Some(stop) = self.experiment.stop_time
+            && t_end > stop
+            && !same_time(t_end, stop)
+        {
+            return Err(self.fail(
+                f,
+                &format!(
+                    "the step to t = {t_end} goes past stopTime = {stop} set in \
+                     fmi2SetupExperiment"
+                ),
+            ));
         }
         if let Err(m) = self.check_inputs() {
             return Err(self.fail_into_error(f, &m));

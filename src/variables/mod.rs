@@ -222,7 +222,8 @@ pub enum Shape {
 }
 
 impl Shape {
-    pub fn len(self) -> usize {
+    /// Number of scalar elements.
+    pub fn elements(self) -> usize {
         match self {
             Shape::Scalar => 1,
             Shape::Vector(n) => n,
@@ -375,7 +376,7 @@ impl<S: Default + 'static> VariableTable<S> {
     pub fn new(fields: &'static [Field<S>]) -> VariableTable<S> {
         let mut by_vr = Vec::new();
         for (f, field) in fields.iter().enumerate() {
-            for element in 0..field.shape.len() {
+            for element in 0..field.shape.elements() {
                 by_vr.push(Locator {
                     field: u16::try_from(f).expect("fewer than 65536 fields"),
                     element: u16::try_from(element).expect("fewer than 65536 elements"),

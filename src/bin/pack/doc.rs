@@ -21,13 +21,11 @@ fn value_text(v: f64, kind: &Kind) -> String {
     if let Kind::Real {
         quantity: Some(q), ..
     } = kind
+        && let Some(du) = q.display_unit
+        && let Some(d) = q.unit.display_units.iter().find(|d| d.name == du)
     {
-        if let Some(du) = q.display_unit {
-            if let Some(d) = q.unit.display_units.iter().find(|d| d.name == du) {
-                let shown = d.factor * v + d.offset;
-                let _ = write!(s, " ({} {du})", round_sig(shown));
-            }
-        }
+        let shown = d.factor * v + d.offset;
+        let _ = write!(s, " ({} {du})", round_sig(shown));
     }
     s
 }

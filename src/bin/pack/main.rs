@@ -124,11 +124,12 @@ fn cone_plots() -> Result<Vec<(&'static str, String)>, String> {
             series: vec![("tau", series(|v| v.tau)), ("tau_K", series(|v| v.tau_K))],
         },
         plot::Panel {
-            y_label: "locked [-], E_loss [kJ]",
-            series: vec![
-                ("locked", series(|v| f64::from(u8::from(v.locked)))),
-                ("E_loss", series(|v| v.E_loss / 1000.0)),
-            ],
+            y_label: "dissipated E_loss [J]",
+            series: vec![("E_loss", series(|v| v.E_loss))],
+        },
+        plot::Panel {
+            y_label: "locked [0/1]",
+            series: vec![("locked", series(|v| f64::from(u8::from(v.locked))))],
         },
     ];
     let svg = plot::panels("Cone.fmu default run: slip, then lock", &panels)?;

@@ -1,0 +1,412 @@
+//! Cone Clutch acceptance cases of numerics.md (F1, F2, F4, F5, F6) at the Rust level: the
+//! model driven directly, as the FMU drives it, at several communication step sizes.
+//! `tests/python/test_cone_acceptance.py` runs the same cases through the packed FMU.
+
+use clutch_fmu::instance::{Experiment, Model};
+use clutch_fmu::integrator::{Event, StepReport};
+use clutch_fmu::models::cone::{Cone, ConeVariables};
+
+/// Geometry of the acceptance cases: r_eff = 1 m, so torques equal mu * N.
+fn unit_radius(v: &mut ConeVariables) {
+    v.alpha = std::f64::consts::FRAC_PI_2;
+    v.d_i = 0.0;
+    v.d_o = 3.0;
+}
+
+/// F1 parameters (numerics.md).
+fn f1() -> ConeVariables {
+    let mut v = ConeVariables::default();
+    unit_radius(&mut v);
+    v.J_B = 0.05;
+    v.J_F = 0.2;
+    v.w_B_start = 100.0;
+    v.w_F_start = 0.0;
+    v.tau_B = 5.0;
+    v.tau_F = -2.0;
+    v.N = 100.0;
+    v.mu_kinetic = 0.2;
+    v.mu_static = 0.25;
+    v
+}
+
+/// A run sampled at its communication points.
+struct Run {
+    samples: Vec<(f64, ConeVariables)>,
+    events: Vec<Event>,
+}
+
+impl Run {
+    fn at(&self, t: f64) -> &ConeVariables {
+        let (_, v) = self
+            .samples
+            .iter()
+            .find(|(s, _)| (s - t).abs() < 1e-9)
+            .unwrap_or_else(|| panic!("no sample at t = {t}"));
+        v
+    }
+
+    fn last(&self) -> &ConeVariables {
+        &self.samples.last().expect("samples").1
+    }
+}
+
+/// Runs from 0 to `t_end` with steps `h` (the last one shortened), calling `inputs` before
+/// each step with its start time, as an importer sets inputs at communication points.
+fn run_with(
+    mut v: ConeVariables,
+    steps: &[f64],
+    mut inputs: impl FnMut(f64, &mut ConeVariables),
+) -> Run {
+    let experiment = Experiment::default();
+    inputs(0.0, &mut v);
+    let mut cone = Cone::initialize(&v, &experiment).expect("valid parameters");
+    cone.write_outputs(&mut v);
+    let mut samples = vec![(0.0, v.clone())];
+    let mut events = Vec::new();
+    let mut report = StepReport::default();
+    let mut t = 0.0;
+    for &h in steps {
+        inputs(t, &mut v);
+        t += h;
+        cone.do_step(&v, t, &mut report).expect("step succeeds");
+        assert_eq!(cone.time(), t, "lands exactly on t + H");
+        assert!(report.chatter.is_none(), "no chatter guard at t = {t}");
+        events.extend_from_slice(report.events());
+        cone.write_outputs(&mut v);
+        samples.push((t, v.clone()));
+    }
+    Run { samples, events }
+}
+
+/// Steps of size `h` up to `t_end`, the last one shortened to land on it.
+fn uniform(h: f64, t_end: f64) -> Vec<f64> {
+    let n = (t_end / h + 1e-9).floor() as usize;
+    let mut steps = vec![h; n];
+    let rest = t_end - n as f64 * h;
+    if rest > 1e-12 {
+        steps.push(rest);
+    }
+    steps
+}
+
+/// Step sizes of the step-size independence checks: regular ones, and one that does not
+/// divide the event times.
+const STEP_SIZES: [f64; 4] = [1e-4, 1e-3, 1e-2, 0.03];
+
+fn run(v: ConeVariables, h: f64, t_end: f64) -> Run {
+    run_with(v, &uniform(h, t_end), |_, _| {})
+}
+
+/// An irregular sequence of steps summing to 1 s.
+fn irregular() -> Vec<f64> {
+    let pattern = [0.013, 0.0071, 0.031, 0.0009, 0.0236];
+    let mut steps = Vec::new();
+    let mut t = 0.0;
+    for k in 0.. {
+        let h = pattern[k % pattern.len()];
+        if t + h >= 1.0 - 1e-12 {
+            steps.push(1.0 - t);
+            break;
+        }
+        steps.push(h);
+        t += h;
+    }
+    steps
+}
+
+// Tolerances: in these cases every mode has a constant acceleration, which Dormand-Prince
+// integrates exactly, and event times are located on the dense output to ~1e-13 s; values
+// are therefore exact up to round-off (~1e-13 relative over ~1e4 steps). The spec's tolerances
+// (1e-9 on the lock time, 1e-12 on F2) are used as given.
+
+#[test]
+fn f1_engagement_locks_at_the_analytic_time() {
+    // Slipping-: w_B' = (5 - 20) / 0.05 = -300, w_F' = (-2 + 20) / 0.2 = 90, w' = 390.
+    let t_lock = 100.0 / 390.0;
+    for steps in STEP_SIZES
+        .map(|h| uniform(h, 1.0))
+        .into_iter()
+        .chain([irregular()])
+    {
+        let r = run_with(f1(), &steps, |_, _| {});
+        assert_eq!(r.events.len(), 1, "one event: the lock");
+        let lock = r.events[0];
+        assert_eq!(lock.transition.to, "Locked");
+        assert!(
+            (lock.t - 0.256_410_256_410).abs() < 1e-9,
+            "lock at {}",
+            lock.t
+        );
+        assert!((lock.t - t_lock).abs() < 1e-12);
+        let end = r.last();
+        assert!(end.locked && end.mode == 0);
+        // After lock both accelerate at (5 - 2) / 0.25 = 12 rad/s^2 with tau = 4.4 N.m.
+        assert!((end.tau - 4.4).abs() < 1e-12, "tau {}", end.tau);
+        assert!((end.w_B - 32.0).abs() < 1e-9, "w_B(1) {}", end.w_B);
+        assert_eq!(end.w_B, end.w_F);
+        // E_loss = tau_K * integral |w| dt = 20 * 100 * t_lock / 2 (the merge loss is zero
+        // when the speeds meet exactly).
+        assert!(
+            (end.E_loss - 256.410_256_410).abs() < 1e-8,
+            "E_loss {}",
+            end.E_loss
+        );
+    }
+}
+
+#[test]
+fn f1_speed_at_lock() {
+    let r = run(f1(), 1e-3, 0.3);
+    let lock = r.events[0].t;
+    // The sample just after the lock lies on w = 23.0769... + 12 (t - t_lock).
+    let (t, v) = r.samples.iter().find(|(t, _)| *t > lock).unwrap();
+    let w_lock = v.w_B - 12.0 * (t - lock);
+    assert!((w_lock - 23.076_923_076_923).abs() < 1e-9, "{w_lock}");
+}
+
+#[test]
+fn f2_locked_start_stays_locked() {
+    let mut v = f1();
+    v.initial_state = 2;
+    v.w_B_start = 0.0;
+    for h in STEP_SIZES {
+        let r = run(v.clone(), h, 0.9);
+        assert!(r.events.is_empty(), "no event");
+        for (t, s) in &r.samples {
+            assert!(s.locked);
+            assert!(
+                (s.w_B - 12.0 * t).abs() <= 1e-12 * (1.0 + 12.0 * t),
+                "t {t}: {}",
+                s.w_B
+            );
+            assert_eq!(s.w_B, s.w_F);
+        }
+    }
+}
+
+#[test]
+fn f4_unlocks_at_the_first_communication_point_past_the_ramp_crossing() {
+    // Locked, tau_B = 100 t sampled at communication points, tau_S = mu_s N = 30 N.m.
+    // tau_req = 0.8 tau_B crosses 30 at t* = 0.375 s.
+    let mut v = f1();
+    v.initial_state = 2;
+    v.w_B_start = 0.0;
+    v.tau_F = 0.0;
+    v.N = 120.0;
+    for h in [0.1, 0.07, 0.03, 1e-3] {
+        let r = run_with(v.clone(), &uniform(h, 0.6), |t, v| v.tau_B = 100.0 * t);
+        let unlock = r.events.first().expect("unlocks");
+        assert_eq!(unlock.transition.from, "Locked");
+        assert_eq!(unlock.transition.to, "Slipping-", "F lags");
+        // The first communication point t_k with 0.8 * 100 t_k > 30 (the times as the run
+        // accumulated them, so that a tie at 0.375 is decided as the model saw it).
+        let expected = r
+            .samples
+            .iter()
+            .map(|(t, _)| *t)
+            .find(|t| 80.0 * t > 30.0)
+            .unwrap();
+        assert!(expected > 0.375 && expected <= 0.375 + h + 1e-12);
+        assert!(
+            (unlock.t - expected).abs() < 1e-9,
+            "h {h}: {} vs {expected}",
+            unlock.t
+        );
+    }
+}
+
+#[test]
+fn f5_reversal_without_dwell() {
+    let mut v = f1();
+    v.w_B_start = 10.0;
+    v.w_F_start = 0.0;
+    v.tau_B = -50.0;
+    v.tau_F = 0.0;
+    v.N = 100.0;
+    v.mu_kinetic = 0.05;
+    v.mu_static = 0.06;
+    for h in [1e-4, 1e-3, 0.004, 0.02] {
+        let r = run(v.clone(), h, 0.02);
+        assert_eq!(r.events.len(), 1, "one event, no lock");
+        let e = r.events[0];
+        assert_eq!(
+            (e.transition.from, e.transition.to),
+            ("Slipping-", "Slipping+")
+        );
+        assert!((e.t - 8.888_888_889e-3).abs() < 1e-11, "{}", e.t);
+        let end = r.at(0.02);
+        assert!((end.w_B + 9.777_777_778).abs() < 1e-9, "w_B {}", end.w_B);
+        assert!((end.w_F + 0.055_555_556).abs() < 1e-9, "w_F {}", end.w_F);
+        assert_eq!(end.mode, 1);
+    }
+    // At the reversal both speeds are 0.2222... rad/s: w_B = 10 - 1100 t, w_F = 25 t there.
+    let r = run(v, 8.888_888_888_888_9e-3, 8.888_888_888_888_9e-3);
+    let s = r.last();
+    assert!((s.w_B - 0.222_222_222_222).abs() < 1e-9 && (s.w_F - 0.222_222_222_222).abs() < 1e-9);
+}
+
+/// F6: momentum and energy balances from the outputs, with inputs piecewise constant over
+/// steps, so the input impulse and work per step are exact: `tau * h` and
+/// `tau * (phi(t + h) - phi(t))`.
+fn check_invariants(v: ConeVariables, steps: &[f64], inputs: impl FnMut(f64, &mut ConeVariables)) {
+    let r = run_with(v.clone(), steps, inputs);
+    let (jb, jf) = (v.J_B, v.J_F);
+    let momentum = |s: &ConeVariables| jb * s.w_B + jf * s.w_F;
+    let energy = |s: &ConeVariables| 0.5 * (jb * s.w_B * s.w_B + jf * s.w_F * s.w_F);
+    let (mut impulse, mut work) = (0.0, 0.0);
+    let (l0, ke0) = (momentum(&r.samples[0].1), energy(&r.samples[0].1));
+    for pair in r.samples.windows(2) {
+        let ((t0, a), (t1, b)) = (&pair[0], &pair[1]);
+        // The inputs of the step are those set at its start, recorded in the end sample.
+        impulse += (b.tau_B + b.tau_F) * (t1 - t0);
+        work += b.tau_B * (b.phi_B - a.phi_B) + b.tau_F * (b.phi_F - a.phi_F);
+        let dl = momentum(b) - l0 - impulse;
+        let scale_l = l0.abs().max(impulse.abs()).max(1e-3);
+        assert!(dl.abs() <= 1e-9 * scale_l, "momentum off by {dl} at {t1}");
+        let de = energy(b) - ke0 - (work - b.E_loss);
+        let scale_e = ke0.max(work.abs()).max(b.E_loss).max(1e-3);
+        assert!(de.abs() <= 1e-6 * scale_e, "energy off by {de} at {t1}");
+    }
+}
+
+#[test]
+fn f6_momentum_and_energy_balance() {
+    check_invariants(f1(), &uniform(1e-3, 1.0), |_, _| {});
+    check_invariants(f1(), &irregular(), |_, _| {});
+    let mut f5 = f1();
+    (
+        f5.w_B_start,
+        f5.tau_B,
+        f5.tau_F,
+        f5.mu_kinetic,
+        f5.mu_static,
+    ) = (10.0, -50.0, 0.0, 0.05, 0.06);
+    check_invariants(f5, &uniform(1e-3, 0.05), |_, _| {});
+    // Viscous drag and time-varying torques: slip, lock, unlock, relock.
+    let mut v = f1();
+    v.c_visc = 0.05;
+    check_invariants(v, &uniform(1e-3, 2.0), |t, v| {
+        v.tau_B = 5.0 + 30.0 * (4.0 * t).sin();
+        v.tau_F = -2.0 - 10.0 * (3.0 * t).cos();
+    });
+}
+
+#[test]
+fn step_size_independence() {
+    let mut v = f1();
+    v.c_visc = 0.02; // a non-polynomial solution, so the integrator's error shows
+    let reference = run(v.clone(), 1e-4, 1.0);
+    for steps in [
+        uniform(1e-3, 1.0),
+        uniform(1e-2, 1.0),
+        uniform(0.03, 1.0),
+        irregular(),
+    ] {
+        let r = run_with(v.clone(), &steps, |_, _| {});
+        for (t, s) in &r.samples {
+            let Some((_, ref_s)) = reference
+                .samples
+                .iter()
+                .find(|(u, _)| (u - t).abs() < 1e-12)
+            else {
+                continue;
+            };
+            // Global error at rtol 1e-6: a small multiple of 1e-6 of the speed scale (100).
+            assert!((s.w_B - ref_s.w_B).abs() < 1e-5 * 100.0, "t {t}");
+            assert!((s.w_F - ref_s.w_F).abs() < 1e-5 * 100.0, "t {t}");
+            assert_eq!(s.locked, ref_s.locked, "t {t}");
+        }
+    }
+}
+
+#[test]
+fn initial_state_locked_needs_equal_speeds_and_unlocks_at_once_if_it_cannot_hold() {
+    let mut v = f1();
+    v.initial_state = 2;
+    let e = Cone::initialize(&v, &Experiment::default()).unwrap_err();
+    assert_eq!(
+        e,
+        "initial_state = Locked requires w_B_start (100) to equal w_F_start (0)"
+    );
+    v.w_B_start = 0.0;
+    v.tau_B = 100.0; // tau_req = 80 > tau_S = 25
+    let cone = Cone::initialize(&v, &Experiment::default()).unwrap();
+    cone.write_outputs(&mut v);
+    assert!(!v.locked && v.mode == -1);
+}
+
+#[test]
+fn normal_force_clamping_and_threshold() {
+    let mut v = f1();
+    v.F_threshold = 10.0;
+    for (n, f_n) in [(-5.0, 0.0), (5.0, 0.0), (10.0, 10.0), (50.0, 50.0)] {
+        v.N = n;
+        let cone = Cone::initialize(&v, &Experiment::default()).unwrap();
+        cone.write_outputs(&mut v);
+        assert_eq!(v.F_N, f_n, "N = {n}");
+        assert_eq!(v.tau_K, 0.2 * f_n);
+        assert_eq!(v.engaged, f_n > 0.0);
+    }
+}
+
+#[test]
+fn dropping_the_normal_force_unlocks_under_load() {
+    let mut v = f1();
+    v.initial_state = 2;
+    v.w_B_start = 0.0;
+    let r = run_with(v, &uniform(0.01, 0.2), |t, v| {
+        if t >= 0.1 - 1e-12 {
+            v.N = 0.0;
+        }
+    });
+    let e = r.events.first().expect("unlocks");
+    assert!((e.t - 0.1).abs() < 1e-12 && e.transition.to == "Slipping-");
+    // Free shafts afterwards: w_B' = 5 / 0.05 = 100, w_F' = -2 / 0.2 = -10.
+    let end = r.last();
+    assert!((end.w_B - (1.2 + 100.0 * 0.1)).abs() < 1e-9 && (end.w_F - (1.2 - 1.0)).abs() < 1e-9);
+}
+
+#[test]
+fn invalid_parameters_are_rejected_with_name_value_and_rule() {
+    type Change = fn(&mut ConeVariables);
+    let cases: [(Change, &str); 8] = [
+        (
+            |v| v.mu_static = 0.2,
+            "mu_static (0.2) must be greater than mu_kinetic (0.3)",
+        ),
+        (|v| v.J_B = 0.0, "J_B (0) must be greater than 0"),
+        (|v| v.J_F = f64::NAN, "J_F (NaN) must be a finite number"),
+        (|v| v.d_i = 0.2, "d_o (0.15) must be greater than d_i (0.2)"),
+        (|v| v.w_tol = 0.0, "w_tol (0) must be greater than 0"),
+        (
+            |v| v.c_visc = -1.0,
+            "c_visc (-1) must be greater than or equal to 0",
+        ),
+        (
+            |v| v.friction_model = 2,
+            "friction_model = VelocityDependent (2) is not available yet in this version of the FMU; use Fixed",
+        ),
+        (
+            |v| v.initial_state = 3,
+            "initial_state (3) must be one of the InitialState values 1 to 2",
+        ),
+    ];
+    for (change, message) in cases {
+        let mut v = ConeVariables::default();
+        change(&mut v);
+        assert_eq!(
+            Cone::initialize(&v, &Experiment::default()).unwrap_err(),
+            message
+        );
+    }
+    let mut v = ConeVariables {
+        alpha: 2.0,
+        ..Default::default()
+    };
+    let e = Cone::initialize(&v, &Experiment::default()).unwrap_err();
+    assert!(e.starts_with("alpha (2 rad = 114.59"), "{e}");
+    v = ConeVariables::default();
+    v.shift_linkage_model = 2;
+    let e = Cone::initialize(&v, &Experiment::default()).unwrap_err();
+    assert!(e.contains("ConservingPort (2) is not available yet"), "{e}");
+}
