@@ -527,6 +527,26 @@ impl Model for Cone {
 mod tests {
     use super::*;
 
+    fn clutch(mode: ClutchMode) -> Clutch {
+        let v = ConeVariables::default();
+        Clutch {
+            p: Params::new(&v).unwrap(),
+            u: Inputs::new(&v),
+            mode,
+        }
+    }
+
+    #[test]
+    fn chatter_guard_locks_an_engaged_clutch_at_near_zero_slip() {
+        let mut c = clutch(ClutchMode::SlipPositive);
+        let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0];
+        assert_eq!(c.settle(0.0, &mut x), "Locked");
+        assert_eq!(x[W_B], x[W_F], "speeds merged");
+        let mut c = clutch(ClutchMode::SlipPositive);
+        let mut x = [0.0, 0.0, 100.0, 101.0, 0.0];
+        assert_eq!(c.settle(0.0, &mut x), "Slipping+", "too fast to lock");
+    }
+
     #[test]
     fn effective_radius_of_the_default_geometry() {
         // cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m.

@@ -1,0 +1,90 @@
+//! `fmi2DoStep` does not allocate (numerics.md): a counting global allocator watches the
+//! instance's step path (input checks, mode decision, integration with events, outputs).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use clutch_fmu::fmi::logger::Logger;
+use clutch_fmu::instance::lifecycle::Function;
+use clutch_fmu::instance::{Component, Instance, Model};
+use clutch_fmu::models::cone::Cone;
+use clutch_fmu::variables::Value;
+
+struct Counting;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; the counters are thread-local cells that do not
+// allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        // SAFETY: the caller's contract for `alloc`.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: the caller's contract for `dealloc`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+fn allocations_in(f: impl FnOnce()) -> usize {
+    COUNT.with(|c| c.set(0));
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    COUNT.with(Cell::get)
+}
+
+#[test]
+fn do_step_allocates_nothing_across_slip_lock_and_unlock() {
+    // The counter sees allocations.
+    assert_eq!(allocations_in(|| drop(std::hint::black_box(vec![1u8]))), 1);
+    let log = Logger::new(None, std::ptr::null_mut(), c"no-alloc".into(), false);
+    let mut instance = Instance::<Cone>::new(log);
+    let vr = Cone::description().table.value_references();
+    let tau_b = [vr["tau_B"]];
+    instance.setup_experiment(None, 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    let mut t = 0.0;
+    let h = 1e-3;
+    let mut step = |instance: &mut Instance<Cone>, t: &mut f64| {
+        instance.enter(Function::DoStep).unwrap();
+        instance.do_step(*t, h).unwrap();
+        *t += h;
+    };
+    // The default run locks at 0.164 s: the steps below include slip and the lock event.
+    let n = allocations_in(|| {
+        for _ in 0..300 {
+            step(&mut instance, &mut t);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 300 steps through the lock");
+    // A torque large enough to unlock, set between steps (setting an input may allocate; the
+    // steps that follow, with the unlock event, must not).
+    instance
+        .set(Function::SetReal, &tau_b, &|_| Value::Real(2000.0))
+        .unwrap();
+    let n = allocations_in(|| {
+        for _ in 0..100 {
+            step(&mut instance, &mut t);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 100 steps through the unlock");
+    let mut locked = true;
+    instance
+        .get(Function::GetBoolean, &[vr["locked"]], &mut |_, v| {
+            locked = v == Value::Boolean(true)
+        })
+        .unwrap();
+    assert!(!locked, "the torque unlocked the clutch");
+}
