@@ -397,8 +397,8 @@ pub unsafe extern "C" fn fmi2GetString(
     unsafe {
         with_instance(c, f, |comp| {
             let vr = arg!(comp, f, slice(vr, nvr, "vr"));
-            let out = arg!(comp, f, slice_mut(value, nvr, "value"));
-            comp.get_string(vr, out)
+            arg!(comp, f, slice_mut(value, nvr, "value"));
+            comp.get(f, vr, &mut |_, _| unreachable!("no String variables"))
         })
     }
 }
@@ -469,7 +469,7 @@ pub unsafe extern "C" fn fmi2SetString(
         with_instance(c, f, |comp| {
             let vr = arg!(comp, f, slice(vr, nvr, "vr"));
             arg!(comp, f, slice(value, nvr, "value"));
-            comp.set_string(vr)
+            comp.set(f, vr, &|_| unreachable!("no String variables"))
         })
     }
 }

@@ -4,6 +4,8 @@
 
 use std::fmt;
 
+use crate::variables::BaseType;
+
 /// States of an FMI 2.0 co-simulation instance. `StepInProgress` does not occur: steps are
 /// synchronous.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -171,6 +173,17 @@ impl Function {
             Function::GetIntegerStatus => "fmi2GetIntegerStatus",
             Function::GetBooleanStatus => "fmi2GetBooleanStatus",
             Function::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The base type a getter or setter accesses.
+    pub fn base_type(self) -> Option<BaseType> {
+        match self {
+            Function::GetReal | Function::SetReal => Some(BaseType::Real),
+            Function::GetInteger | Function::SetInteger => Some(BaseType::Integer),
+            Function::GetBoolean | Function::SetBoolean => Some(BaseType::Boolean),
+            Function::GetString | Function::SetString => Some(BaseType::String),
+            _ => None,
         }
     }
 

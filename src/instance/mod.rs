@@ -5,8 +5,6 @@
 
 pub mod lifecycle;
 
-use std::ffi::c_char;
-
 use fmi_sys::fmi2;
 
 use crate::fmi::logger::{Category, Logger};
@@ -126,11 +124,14 @@ pub trait Component {
     fn terminate(&mut self) -> Outcome;
     fn reset(&mut self) -> Outcome;
 
+    /// `fmi2Get*`: checks every value reference (exists, base type of `function`), then
+    /// passes each value to `out` with its index. The FMUs have no String variables, so a
+    /// String value reference never passes the check.
     fn get(&mut self, function: Function, vr: &[u32], out: &mut dyn FnMut(usize, Value))
     -> Outcome;
+    /// `fmi2Set*`: checks every value reference (exists, base type, settable now), then sets
+    /// the values; a tunable parameter change is validated first and rejected as a whole.
     fn set(&mut self, function: Function, vr: &[u32], value: &dyn Fn(usize) -> Value) -> Outcome;
-    fn get_string(&mut self, vr: &[u32], out: &mut [*const c_char]) -> Outcome;
-    fn set_string(&mut self, vr: &[u32]) -> Outcome;
 
     fn do_step(&mut self, t: f64, h: f64) -> Outcome;
     fn last_successful_time(&self) -> f64;
@@ -391,11 +392,7 @@ impl<M: Model> Component for Instance<M> {
         vr: &[u32],
         out: &mut dyn FnMut(usize, Value),
     ) -> Outcome {
-        let base = match function {
-            Function::GetReal => BaseType::Real,
-            Function::GetInteger => BaseType::Integer,
-            _ => BaseType::Boolean,
-        };
+        let base = function.base_type().expect("a getter");
         for &r in vr {
             self.check_vr(r, base, false)
                 .map_err(|m| self.fail(function, &m))?;
@@ -418,11 +415,7 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn set(&mut self, function: Function, vr: &[u32], value: &dyn Fn(usize) -> Value) -> Outcome {
-        let base = match function {
-            Function::SetReal => BaseType::Real,
-            Function::SetInteger => BaseType::Integer,
-            _ => BaseType::Boolean,
-        };
+        let base = function.base_type().expect("a setter");
         for &r in vr {
             self.check_vr(r, base, true)
                 .map_err(|m| self.fail(function, &m))?;
@@ -447,30 +440,6 @@ impl<M: Model> Component for Instance<M> {
             self.vars = next;
         }
         Ok(Status::Ok)
-    }
-
-    fn get_string(&mut self, vr: &[u32], _out: &mut [*const c_char]) -> Outcome {
-        match vr.first() {
-            None => Ok(Status::Ok),
-            Some(&r) => {
-                let m = self
-                    .check_vr(r, BaseType::String, false)
-                    .expect_err("this FMU has no String variables");
-                Err(self.fail(Function::GetString, &m))
-            }
-        }
-    }
-
-    fn set_string(&mut self, vr: &[u32]) -> Outcome {
-        match vr.first() {
-            None => Ok(Status::Ok),
-            Some(&r) => {
-                let m = self
-                    .check_vr(r, BaseType::String, true)
-                    .expect_err("this FMU has no String variables");
-                Err(self.fail(Function::SetString, &m))
-            }
-        }
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Outcome {
