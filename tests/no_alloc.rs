@@ -57,7 +57,7 @@ fn do_step_allocates_nothing_across_slip_lock_and_unlock() {
     instance.exit_initialization_mode().unwrap();
     let mut t = 0.0;
     let h = 1e-3;
-    let mut step = |instance: &mut Instance<Cone>, t: &mut f64| {
+    let step = |instance: &mut Instance<Cone>, t: &mut f64| {
         instance.enter(Function::DoStep).unwrap();
         instance.do_step(*t, h).unwrap();
         *t += h;

@@ -1,7 +1,8 @@
 //! Every exported function has exactly the signature of the official FMI 2.0 header: each
 //! is assigned to its `fmi2XxxTYPE` typedef, as bindgen generated it from `fmi2FunctionTypes.h`
 //! (crate fmi-sys). A mismatch in any argument or return type does not compile. The runtime
-//! test checks that this list is the header's complete list of functions.
+//! tests check that this list is the header's complete list of functions, and that the shared
+//! library exports exactly these symbols and nothing else.
 
 use clutch_fmu::fmi::api;
 use fmi_sys::fmi2::*;
@@ -142,4 +143,33 @@ fn every_function_of_the_header_is_exported_with_its_typedef() {
         declared, CHECKED,
         "the list checked at compile time is the header's"
     );
+}
+
+#[test]
+fn the_library_exports_exactly_the_fmi2_functions() {
+    // The cdylib cargo builds beside this test executable, in target/<profile>/deps.
+    let exe = std::env::current_exe().expect("the test executable's path");
+    let path = exe
+        .parent()
+        .expect("target/<profile>/deps")
+        .join("libclutch_fmu.so");
+    let out = std::process::Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(&path)
+        .output()
+        .expect("nm (binutils) runs");
+    assert!(
+        out.status.success(),
+        "nm failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut exported: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|line| line.split_whitespace().last())
+        .map(|name| name.split('@').next().unwrap_or(name).to_owned())
+        .collect();
+    exported.sort();
+    let mut expected = header_functions();
+    expected.sort();
+    assert_eq!(exported, expected, "exported dynamic symbols of {path:?}");
 }

@@ -200,8 +200,9 @@ impl<M: Model> Instance<M> {
         let name = table.name(vr).unwrap_or_default();
         let actual = field.meta.kind.base_type();
         if actual != base {
+            let verb = if setting { "Set" } else { "Get" };
             return Err(format!(
-                "value reference {vr} is {name}, a {} variable; use the {} function for it",
+                "value reference {vr} is {name}, a variable of type {}; use fmi2{verb}{} for it",
                 actual.name(),
                 actual.name()
             ));

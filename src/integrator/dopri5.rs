@@ -138,18 +138,19 @@ impl<const N: usize> Dopri5<N> {
         &self.dense
     }
 
-    /// Weighted RMS norm of `e` with scale `atol + rtol * max(|a|, |b|)` over the norm states.
+    /// Weighted RMS norm of `e` with scale `atol + rtol * max(|a|, |b|)` over the norm states,
+    /// computed without overflow for huge ratios (infinite or NaN only if a ratio is).
     fn norm(&self, e: &[f64; N], a: &[f64; N], b: &[f64; N]) -> f64 {
-        let mut sum = 0.0;
-        let mut n = 0usize;
-        for i in 0..N {
-            if self.in_norm[i] {
-                let sk = self.atol[i] + self.rtol * a[i].abs().max(b[i].abs());
-                sum += (e[i] / sk).powi(2);
-                n += 1;
-            }
+        let ratio = |i: usize| e[i] / (self.atol[i] + self.rtol * a[i].abs().max(b[i].abs()));
+        let used = (0..N).filter(|&i| self.in_norm[i]);
+        let largest = used.clone().map(|i| ratio(i).abs()).fold(0.0, f64::max);
+        if largest == 0.0 || !largest.is_finite() {
+            return largest;
         }
-        if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+        let (sum, n) = used.fold((0.0, 0.0), |(sum, n), i| {
+            (sum + (ratio(i) / largest).powi(2), n + 1.0)
+        });
+        largest * (sum / n).sqrt()
     }
 
     /// Starting step size (Hairer's `HINIT`), bounded by `h_max`.
@@ -174,7 +175,14 @@ impl<const N: usize> Dopri5<N> {
         } else {
             (0.01 / der12).powf(0.2)
         };
-        (100.0 * h).min(h1).min(h_max)
+        let h = (100.0 * h).min(h1).min(h_max);
+        // Derivatives too large to measure (norms overflowing to infinity) give no usable
+        // estimate; start small and let the controller find the size.
+        if h.is_finite() && h > 0.0 {
+            h
+        } else {
+            1e-6 * h_max
+        }
     }
 
     /// Takes one accepted step from `(t, x)` towards `t_end` (never past it; the step that
@@ -200,6 +208,11 @@ impl<const N: usize> Dopri5<N> {
             // Land exactly on t_end when the step would reach (or nearly reach) it.
             let last = t + 1.01 * h >= t_end;
             let h_try = if last { span } else { h };
+            if !(h_try > 0.0 && t + h_try > t) {
+                return Err(StepError::new(format!(
+                    "integrator: step size {h_try:e} at t = {t} makes no progress"
+                )));
+            }
             let (x_new, k7, err, stages) = self.attempt(sys, t, x, h_try);
             if err <= 1.0 {
                 let fac = (err.powf(EXPO) / self.err_old.powf(BETA) / SAFETY)
@@ -355,6 +368,34 @@ mod tests {
         fn derivatives(&self, _t: f64, _x: &[f64; 1], dx: &mut [f64; 1]) {
             dx[0] = 3.0;
         }
+    }
+
+    /// A derivative so large that squared error ratios overflow.
+    struct Huge;
+    impl Rhs<1> for Huge {
+        fn derivatives(&self, _t: f64, _x: &[f64; 1], dx: &mut [f64; 1]) {
+            dx[0] = 1e200;
+        }
+    }
+
+    #[test]
+    fn huge_derivatives_advance_or_fail_but_never_stall() {
+        let mut s = Dopri5::new(1e-6, [1e-6], [true]);
+        let (mut t, mut x) = (0.0, [0.0]);
+        for _ in 0..1000 {
+            if t >= 1e-3 {
+                break;
+            }
+            match s.step_towards(&Huge, t, &x, 1e-3) {
+                Ok(a) => {
+                    assert!(a.t > t, "progress");
+                    (t, x) = (a.t, a.x);
+                }
+                Err(e) => panic!("{}", e.message),
+            }
+        }
+        assert_eq!(t, 1e-3);
+        assert!((x[0] / 1e197 - 1.0).abs() < 1e-9, "{}", x[0]);
     }
 
     #[test]

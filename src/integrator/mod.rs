@@ -173,6 +173,7 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
     let mut g0 = sys.indicators(*t, x);
     while *t < t_end {
         let step = solver.step_towards(sys, *t, x, t_end)?;
+        debug_assert!(step.t > *t, "every accepted step advances time");
         if detect {
             let g1 = sys.indicators(step.t, &step.x);
             let dense = solver.dense();

@@ -1,0 +1,420 @@
+//! Cost of one `fmi2DoStep` of Cone, measured through the packed FMU as an importer sees it:
+//! the shared library is extracted from `fmu/Cone.fmu` (run `scripts/build` first, or use
+//! `scripts/bench`), loaded with fmi-sys's loader, and driven in a native loop.
+//!
+//! Scenarios, each at H = 1e-4, 1e-3, 1e-2:
+//! - slipping: N = 1.2 N (just above F_threshold), no lock within 10 s;
+//! - locked: initial_state = Locked, both shafts at 100 rad/s, tau_B = 5, tau_F = -2, 10 s;
+//! - engagement: default parameters, 0 .. 0.4 s, with the lock at about 0.164 s.
+//!
+//! Method: R repetitions per scenario and step size, each on a fresh instance (instantiation
+//! and initialization not timed); a repetition's figure is its total time over its number of
+//! steps; the table shows the median over repetitions and the min-max. For the engagement,
+//! an extra R repetitions time every step on its own to give the cost of the one step that
+//! contains the lock event, next to the median of the ordinary steps timed the same way.
+//! No logging (loggingOn = 0); a logger that prints warnings and errors is installed so that
+//! a failure is explained.
+
+use std::collections::HashMap;
+use std::ffi::CString;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::ptr;
+use std::time::Instant;
+
+use clutch_fmu::instance::Model;
+use clutch_fmu::models::cone::Cone;
+use fmi_sys::fmi2::logger::callback_logger_handler;
+use fmi_sys::fmi2::*;
+
+const REPETITIONS: usize = 31;
+const STEP_SIZES: [f64; 3] = [1e-4, 1e-3, 1e-2];
+const OK: fmi2Status = fmi2Status_fmi2OK;
+
+/// Prints what the FMU logs (only warnings and errors can occur with loggingOn = 0).
+struct StderrLogger;
+
+impl log::Log for StderrLogger {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+    fn log(&self, record: &log::Record) {
+        eprintln!("[{} {}] {}", record.level(), record.target(), record.args());
+    }
+    fn flush(&self) {}
+}
+
+static LOGGER: StderrLogger = StderrLogger;
+
+/// How a scenario sets up its instance.
+struct Scenario {
+    name: &'static str,
+    reals: &'static [(&'static str, f64)],
+    integers: &'static [(&'static str, i32)],
+    t_end: f64,
+    /// Whether the clutch is locked at the end of the run.
+    locked_at_end: bool,
+    /// Whether the lock step is timed on its own.
+    lock_event: bool,
+}
+
+const SCENARIOS: [Scenario; 3] = [
+    Scenario {
+        name: "slipping",
+        reals: &[("N", 1.2)],
+        integers: &[],
+        t_end: 10.0,
+        locked_at_end: false,
+        lock_event: false,
+    },
+    Scenario {
+        name: "locked",
+        reals: &[
+            ("w_B_start", 100.0),
+            ("w_F_start", 100.0),
+            ("tau_B", 5.0),
+            ("tau_F", -2.0),
+        ],
+        integers: &[("initial_state", 2)],
+        t_end: 10.0,
+        locked_at_end: true,
+        lock_event: false,
+    },
+    Scenario {
+        name: "engagement",
+        reals: &[],
+        integers: &[],
+        t_end: 0.4,
+        locked_at_end: true,
+        lock_event: true,
+    },
+];
+
+/// The FMU's functions, resolved once (the loader's methods look the symbol up per call).
+struct Fmu {
+    _binding: Fmi2Binding,
+    instantiate: unsafe extern "C" fn(
+        fmi2String,
+        fmi2Type,
+        fmi2String,
+        fmi2String,
+        *const fmi2CallbackFunctions,
+        fmi2Boolean,
+        fmi2Boolean,
+    ) -> fmi2Component,
+    free: unsafe extern "C" fn(fmi2Component),
+    setup: unsafe extern "C" fn(
+        fmi2Component,
+        fmi2Boolean,
+        fmi2Real,
+        fmi2Real,
+        fmi2Boolean,
+        fmi2Real,
+    ) -> fmi2Status,
+    enter_init: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    exit_init: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    set_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Real,
+    ) -> fmi2Status,
+    set_integer: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Integer,
+    ) -> fmi2Status,
+    get_boolean: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Boolean,
+    ) -> fmi2Status,
+    do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
+    guid: CString,
+    callbacks: Box<fmi2CallbackFunctions>,
+    vrs: HashMap<String, u32>,
+}
+
+fn resolve<T: Copy, E: std::fmt::Display>(f: &Result<T, E>, name: &str) -> T {
+    match f {
+        Ok(f) => *f,
+        Err(e) => panic!("{name} is not exported by the packed library: {e}"),
+    }
+}
+
+/// The attribute `guid="..."` of a modelDescription.xml.
+fn guid_of(xml: &str) -> Option<&str> {
+    let start = xml.find(" guid=\"")? + " guid=\"".len();
+    let len = xml[start..].find('"')?;
+    Some(&xml[start..start + len])
+}
+
+impl Fmu {
+    /// Extracts `binaries/linux64/Cone.so` of `fmu` into `dir` and loads it.
+    fn load(fmu: &Path, dir: &Path) -> Fmu {
+        let file = std::fs::File::open(fmu)
+            .unwrap_or_else(|e| panic!("{}: {e} (run scripts/build first)", fmu.display()));
+        let mut archive = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
+        let mut xml = String::new();
+        archive
+            .by_name("modelDescription.xml")
+            .expect("modelDescription.xml in the FMU")
+            .read_to_string(&mut xml)
+            .expect("modelDescription.xml is UTF-8");
+        let guid = guid_of(&xml).expect("a guid attribute").to_owned();
+        assert_eq!(
+            guid,
+            Cone::description().guid,
+            "{} is not the FMU of this source tree: run scripts/build",
+            fmu.display()
+        );
+        let mut binary = Vec::new();
+        archive
+            .by_name("binaries/linux64/Cone.so")
+            .expect("binaries/linux64/Cone.so in the FMU")
+            .read_to_end(&mut binary)
+            .expect("the binary can be read");
+        std::fs::create_dir_all(dir).expect("a temporary directory");
+        let path = dir.join("Cone.so");
+        std::fs::write(&path, &binary).expect("the binary can be written");
+        // SAFETY: the project's own library, just packed.
+        let binding = unsafe { Fmi2Binding::new(&path) }
+            .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+        Fmu {
+            instantiate: resolve(&binding.fmi2Instantiate, "fmi2Instantiate"),
+            free: resolve(&binding.fmi2FreeInstance, "fmi2FreeInstance"),
+            setup: resolve(&binding.fmi2SetupExperiment, "fmi2SetupExperiment"),
+            enter_init: resolve(
+                &binding.fmi2EnterInitializationMode,
+                "fmi2EnterInitializationMode",
+            ),
+            exit_init: resolve(
+                &binding.fmi2ExitInitializationMode,
+                "fmi2ExitInitializationMode",
+            ),
+            set_real: resolve(&binding.fmi2SetReal, "fmi2SetReal"),
+            set_integer: resolve(&binding.fmi2SetInteger, "fmi2SetInteger"),
+            get_boolean: resolve(&binding.fmi2GetBoolean, "fmi2GetBoolean"),
+            do_step: resolve(&binding.fmi2DoStep, "fmi2DoStep"),
+            _binding: binding,
+            guid: CString::new(guid).expect("GUID without NUL"),
+            callbacks: Box::new(fmi2CallbackFunctions {
+                logger: Some(callback_logger_handler),
+                allocateMemory: None,
+                freeMemory: None,
+                stepFinished: None,
+                componentEnvironment: ptr::null_mut(),
+            }),
+            vrs: Cone::description().table.value_references(),
+        }
+    }
+
+    fn vr(&self, name: &str) -> u32 {
+        self.vrs[name]
+    }
+
+    /// A new instance of `scenario`, initialized and ready for its first step.
+    fn start(&self, scenario: &Scenario) -> fmi2Component {
+        // SAFETY: FMI calling sequence with valid strings, callbacks and buffers.
+        unsafe {
+            let c = (self.instantiate)(
+                c"bench".as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                self.guid.as_ptr(),
+                ptr::null(),
+                &*self.callbacks,
+                0,
+                0,
+            );
+            assert!(!c.is_null(), "fmi2Instantiate failed");
+            for &(name, value) in scenario.reals {
+                assert_eq!((self.set_real)(c, &self.vr(name), 1, &value), OK, "{name}");
+            }
+            for &(name, value) in scenario.integers {
+                assert_eq!(
+                    (self.set_integer)(c, &self.vr(name), 1, &value),
+                    OK,
+                    "{name}"
+                );
+            }
+            assert_eq!((self.setup)(c, 0, 0.0, 0.0, 1, scenario.t_end), OK);
+            assert_eq!((self.enter_init)(c), OK);
+            assert_eq!((self.exit_init)(c), OK);
+            c
+        }
+    }
+
+    fn locked(&self, c: fmi2Component) -> bool {
+        let mut b: fmi2Boolean = 0;
+        // SAFETY: a live instance, one value.
+        assert_eq!(
+            unsafe { (self.get_boolean)(c, &self.vr("locked"), 1, &mut b) },
+            OK
+        );
+        b != 0
+    }
+
+    fn free_instance(&self, c: fmi2Component) {
+        // SAFETY: freed once.
+        unsafe { (self.free)(c) }
+    }
+
+    /// One repetition: every step in a tight loop; ns per doStep.
+    fn time_run(&self, scenario: &Scenario, h: f64, steps: usize) -> f64 {
+        let c = self.start(scenario);
+        let do_step = self.do_step;
+        let mut worst = OK;
+        let start = Instant::now();
+        for i in 0..steps {
+            // SAFETY: a live instance in StepComplete.
+            let status = unsafe { do_step(c, i as f64 * h, h, 1) };
+            worst = worst.max(status);
+        }
+        let elapsed = start.elapsed();
+        assert_eq!(worst, OK, "{} at H = {h}: a step failed", scenario.name);
+        assert_eq!(self.locked(c), scenario.locked_at_end, "{}", scenario.name);
+        self.free_instance(c);
+        elapsed.as_nanos() as f64 / steps as f64
+    }
+
+    /// Index of the step in which the clutch locks (untimed run).
+    fn lock_step(&self, scenario: &Scenario, h: f64, steps: usize) -> usize {
+        let c = self.start(scenario);
+        let mut found = None;
+        for i in 0..steps {
+            // SAFETY: a live instance in StepComplete.
+            assert_eq!(unsafe { (self.do_step)(c, i as f64 * h, h, 1) }, OK);
+            if found.is_none() && self.locked(c) {
+                found = Some(i);
+            }
+        }
+        self.free_instance(c);
+        found.expect("the engagement locks")
+    }
+
+    /// One repetition timing each step on its own: ns of every step.
+    fn time_each_step(&self, scenario: &Scenario, h: f64, steps: usize) -> Vec<f64> {
+        let c = self.start(scenario);
+        let do_step = self.do_step;
+        let mut times = Vec::with_capacity(steps);
+        let mut worst = OK;
+        for i in 0..steps {
+            let start = Instant::now();
+            // SAFETY: a live instance in StepComplete.
+            let status = unsafe { do_step(c, i as f64 * h, h, 1) };
+            let elapsed = start.elapsed();
+            worst = worst.max(status);
+            times.push(elapsed.as_nanos() as f64);
+        }
+        assert_eq!(worst, OK);
+        self.free_instance(c);
+        times
+    }
+}
+
+/// Median, min and max.
+fn stats(values: &[f64]) -> (f64, f64, f64) {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    (median, v[0], v[n - 1])
+}
+
+/// Median cost of `Instant::now()` + `elapsed()`, the overhead in per-step timings.
+fn timer_overhead() -> f64 {
+    let samples: Vec<f64> = (0..10_001)
+        .map(|_| {
+            let start = Instant::now();
+            start.elapsed().as_nanos() as f64
+        })
+        .collect();
+    stats(&samples).0
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; nothing to parse.
+    log::set_logger(&LOGGER).expect("the only logger");
+    log::set_max_level(log::LevelFilter::Warn);
+
+    let fmu_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/Cone.fmu");
+    let dir: PathBuf =
+        std::env::temp_dir().join(format!("clutch-fmu-bench-{}", std::process::id()));
+    let fmu = Fmu::load(&fmu_path, &dir);
+
+    println!(
+        "fmi2DoStep of Cone, loaded from {} ({} repetitions each, fresh instance per repetition)",
+        fmu_path.display(),
+        REPETITIONS
+    );
+    println!();
+    println!(
+        "{:<12} {:>8} {:>8} {:>16} {:>22}",
+        "scenario", "H [s]", "steps", "median ns/step", "min - max ns/step"
+    );
+    println!("{}", "-".repeat(70));
+    let mut lock_rows = Vec::new();
+    for scenario in &SCENARIOS {
+        for &h in &STEP_SIZES {
+            let steps = (scenario.t_end / h).round() as usize;
+            fmu.time_run(scenario, h, steps); // warm-up
+            let per_step: Vec<f64> = (0..REPETITIONS)
+                .map(|_| fmu.time_run(scenario, h, steps))
+                .collect();
+            let (median, min, max) = stats(&per_step);
+            println!(
+                "{:<12} {:>8.0e} {:>8} {:>16.1} {:>22}",
+                scenario.name,
+                h,
+                steps,
+                median,
+                format!("{min:.1} - {max:.1}")
+            );
+            if scenario.lock_event {
+                let k = fmu.lock_step(scenario, h, steps);
+                let mut lock_times = Vec::with_capacity(REPETITIONS);
+                let mut others = Vec::new();
+                fmu.time_each_step(scenario, h, steps); // warm-up
+                for _ in 0..REPETITIONS {
+                    let times = fmu.time_each_step(scenario, h, steps);
+                    lock_times.push(times[k]);
+                    others.extend(
+                        times
+                            .iter()
+                            .enumerate()
+                            .filter(|&(i, _)| i != k)
+                            .map(|(_, t)| *t),
+                    );
+                }
+                lock_rows.push((h, k, stats(&lock_times), stats(&others).0));
+            }
+        }
+    }
+    println!();
+    println!(
+        "engagement: the single doStep containing the lock event, each step timed on its own \
+         (timer overhead about {:.0} ns included)",
+        timer_overhead()
+    );
+    println!(
+        "{:>8} {:>10} {:>22} {:>16} {:>22}",
+        "H [s]", "lock step", "t range [s]", "median ns", "other steps median ns"
+    );
+    for (h, k, (median, min, max), others) in lock_rows {
+        println!(
+            "{:>8.0e} {:>10} {:>22} {:>16} {:>22.1}",
+            h,
+            k,
+            format!("{:.4} - {:.4}", k as f64 * h, (k + 1) as f64 * h),
+            format!("{median:.0} ({min:.0}-{max:.0})"),
+            others
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
