@@ -2,7 +2,7 @@
 //! Model Exchange included: some importers resolve all symbols at load time.
 //!
 //! Each function only converts its C arguments and calls the instance inside the panic guard
-//! of [`ffi::with_instance`]; the rules live in [`crate::instance`]. Signatures use the
+//! of `ffi::with_instance`; the rules live in [`crate::instance`]. Signatures use the
 //! bindgen types of the official headers (`fmi-sys`), and `tests/signatures.rs` checks each
 //! against its `fmi2XxxTYPE` typedef.
 

@@ -377,6 +377,9 @@ impl<M: Model> Component for Instance<M> {
         Ok(Status::Ok)
     }
 
+    /// Back to the state right after `fmi2Instantiate`: start values, default experiment, no
+    /// model. Name, callbacks and the debug logging settings are kept (they belong to the
+    /// importer, not to the simulation).
     fn reset(&mut self) -> Outcome {
         self.state = State::Instantiated;
         self.vars = M::Vars::default();

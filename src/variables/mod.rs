@@ -1,7 +1,7 @@
 //! The variable table: one declaration per model variable, the single source of truth for
 //! value references, start values, units, causality and documentation.
 //!
-//! A model declares its variables once with [`model_variables!`]. The macro generates a plain
+//! A model declares its variables once with [`crate::model_variables!`]. The macro generates a plain
 //! data struct (one field per variable; vectors and matrices are arrays) whose `Default` holds
 //! the start values, and a table of [`Field`]s describing each field. From that table come the
 //! value references (sequential, in declaration order, one per scalar element), `fmi2Get*` /
