@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Cone" guid="{b32c144b-3aef-53e0-9a6b-9b729010493f}" description="Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Cone" guid="{f995e650-572b-5bc0-ac7b-de2c4089e3c6}" description="Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Cone" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -140,10 +140,10 @@
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logEvents" description="Mode changes located inside a step (lock, unlock, reversal) with their times"/>
+    <Category name="logEvents" description="Mode changes (lock, unlock, reversal) with the times they are located at"/>
     <Category name="logStatusWarning" description="Why a call returned fmi2Warning (on unless switched off)"/>
     <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (on unless switched off)"/>
-    <Category name="logAll" description="Everything, including each life-cycle call and integrator statistics per step"/>
+    <Category name="logAll" description="All messages, including each life-cycle call and integrator statistics per step"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="0.4" tolerance="0.000001" stepSize="0.001"/>
   <ModelVariables>
@@ -211,10 +211,10 @@
       <Real declaredType="Length" unit="m" displayUnit="mm"/>
     </ScalarVariable>
     <ScalarVariable name="J_B" valueReference="21" description="Inertia of the drive side B" causality="parameter" variability="fixed">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" min="0" start="0.05"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="J_F" valueReference="22" description="Inertia of the driven side F" causality="parameter" variability="fixed">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" min="0" start="0.02"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.02"/>
     </ScalarVariable>
     <ScalarVariable name="w_B_start" valueReference="23" description="Initial speed of the drive shaft B" causality="parameter" variability="fixed">
       <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" start="157.07963267948966"/>
@@ -223,13 +223,13 @@
       <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" start="52.35987755982988"/>
     </ScalarVariable>
     <ScalarVariable name="d_o" valueReference="25" description="Contact surface maximum diameter" causality="parameter" variability="fixed">
-      <Real declaredType="Length" unit="m" displayUnit="mm" min="0" start="0.15"/>
+      <Real declaredType="Length" unit="m" displayUnit="mm" start="0.15"/>
     </ScalarVariable>
     <ScalarVariable name="d_i" valueReference="26" description="Contact surface minimum diameter (0 &lt;= d_i &lt; d_o)" causality="parameter" variability="fixed">
       <Real declaredType="Length" unit="m" displayUnit="mm" min="0" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="alpha" valueReference="27" description="Cone half angle (0 &lt; alpha &lt;= 90 deg)" causality="parameter" variability="fixed">
-      <Real declaredType="Angle" unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.20943951023931956"/>
+      <Real declaredType="Angle" unit="rad" displayUnit="deg" max="1.5707963267948966" start="0.20943951023931956"/>
     </ScalarVariable>
     <ScalarVariable name="shift_linkage_model" valueReference="28" description="How the normal force is applied" causality="parameter" variability="fixed">
       <Enumeration declaredType="ShiftLinkageModel" start="1"/>
@@ -241,10 +241,10 @@
       <Real declaredType="FrictionCoefficient" unit="1" min="0" start="0.35"/>
     </ScalarVariable>
     <ScalarVariable name="mu_kinetic" valueReference="31" description="Kinetic friction coefficient (greater than 0)" causality="parameter" variability="tunable">
-      <Real declaredType="FrictionCoefficient" unit="1" min="0" start="0.3"/>
+      <Real declaredType="FrictionCoefficient" unit="1" start="0.3"/>
     </ScalarVariable>
     <ScalarVariable name="w_tol" valueReference="32" description="Velocity tolerance: the clutch can lock only below this slip" causality="parameter" variability="fixed">
-      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" min="0" start="0.001"/>
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="F_threshold" valueReference="33" description="Normal force below which no friction torque acts" causality="parameter" variability="tunable">
       <Real declaredType="Force" unit="N" min="0" start="1"/>
@@ -718,10 +718,10 @@
       <Enumeration declaredType="InitialState" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="thermal_mass" valueReference="190" description="Heat capacity of the clutch (thermal models)" causality="parameter" variability="fixed">
-      <Real declaredType="HeatCapacity" unit="J/K" min="0" start="50"/>
+      <Real declaredType="HeatCapacity" unit="J/K" start="50"/>
     </ScalarVariable>
     <ScalarVariable name="temperature_start" valueReference="191" description="Initial temperature" causality="parameter" variability="fixed">
-      <Real declaredType="ThermodynamicTemperature" unit="K" displayUnit="degC" min="0" start="300"/>
+      <Real declaredType="ThermodynamicTemperature" unit="K" displayUnit="degC" start="300"/>
     </ScalarVariable>
     <ScalarVariable name="delta_p_start" valueReference="192" description="Initial shift linkage position (ConservingPort)" causality="parameter" variability="fixed">
       <Real declaredType="Length" unit="m" displayUnit="mm" start="0"/>

@@ -853,12 +853,13 @@ fn reset_then_rerun_is_bit_identical() {
 #[test]
 fn reset_from_the_error_state() {
     let fmu = Fmu::new("api-reset-error");
-    fmu.init();
-    let (t, _) = run(&fmu, 0.0, 1e-3, 10);
-    assert_eq!(fmu.set_real("tau_F", f64::NAN), OK);
-    assert_eq!(fmu.do_step(t, 1e-3), ERROR);
+    // An invalid parameter fails initialization and leaves the instance in Error.
+    assert_eq!(fmu.set_real("mu_static", 0.2), OK);
+    assert_eq!(fmu.setup(0.0, None), OK);
+    assert_eq!(fmu.enter_init(), OK);
+    assert_eq!(fmu.exit_init(), ERROR);
     // In Error: stepping is illegal, reset recovers.
-    assert_eq!(fmu.do_step(t, 1e-3), ERROR);
+    assert_eq!(fmu.do_step(0.0, 1e-3), ERROR);
     fmu.assert_error("fmi2DoStep", "illegal call in state Error");
     assert_eq!(fmu.reset(), OK);
     fmu.init();
@@ -1045,6 +1046,44 @@ fn events_are_logged_when_debug_logging_is_on() {
     );
     run(&fmu, 0.2, 1e-3, 10);
     assert_eq!(fmu.texts().len(), before);
+}
+
+#[test]
+fn a_category_list_restricts_logging_to_it() {
+    let fmu = Fmu::with("api-log-only-events", true, true);
+    let only = [c"logEvents".as_ptr()];
+    // SAFETY: a live instance and a one-element list.
+    assert_eq!(
+        unsafe { lib().fmi2SetDebugLogging(fmu.c, 1, 1, only.as_ptr()) },
+        OK
+    );
+    fmu.init();
+    run(&fmu, 0.0, 1e-3, 200);
+    let texts = fmu.texts();
+    assert!(texts.iter().any(|m| m.contains("-> Locked")), "{texts:?}");
+    // Nothing but the event (logAll's per-step messages are off).
+    assert_eq!(texts.len(), 1, "{texts:?}");
+    // Errors are still reported.
+    assert_eq!(fmu.do_step(0.0, 1e-3), ERROR);
+    fmu.assert_error("fmi2DoStep", "currentCommunicationPoint = 0");
+}
+
+#[test]
+fn a_mode_change_at_the_start_is_logged() {
+    // A Locked start whose static limit cannot hold: it unlocks during initialization.
+    let fmu = Fmu::with("api-log-start-event", true, true);
+    assert_eq!(fmu.set_integer("initial_state", 2), OK);
+    assert_eq!(fmu.set_real("w_B_start", 100.0), OK);
+    assert_eq!(fmu.set_real("w_F_start", 100.0), OK);
+    assert_eq!(fmu.set_real("tau_B", 500.0), OK);
+    fmu.init();
+    let texts = fmu.texts();
+    assert!(
+        texts
+            .iter()
+            .any(|m| m.contains("t = 0.000000000000: Locked -> Slipping-")),
+        "{texts:?}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1263,6 +1302,14 @@ fn a_nan_input_is_rejected_by_do_step_naming_it() {
     // Outputs still readable, with their last good values.
     assert_eq!(bits(&[fmu.reals(&OUTPUTS)]), bits(&[last]));
     assert_eq!(fmu.real("tau_B").to_bits(), f64::NAN.to_bits());
+    // Nothing changed: with a finite input again the run goes on as if the bad step had not
+    // been tried.
+    assert_eq!(fmu.set_real("tau_B", 0.0), OK);
+    let (_, resumed) = run(&fmu, t, 1e-3, 10);
+    let reference = Fmu::new("api-nan-input-reference");
+    reference.init();
+    let (_, expected) = run(&reference, 0.0, 1e-3, 60);
+    assert_eq!(bits(&resumed), bits(&expected[50..]));
     // An infinite input at initialization.
     let inf = Fmu::new("api-inf-input");
     assert_eq!(inf.set_real("N", f64::INFINITY), OK);

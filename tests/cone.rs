@@ -52,19 +52,29 @@ impl Run {
 
 /// Runs from 0 to `t_end` with steps `h` (the last one shortened), calling `inputs` before
 /// each step with its start time, as an importer sets inputs at communication points.
-fn run_with(
+fn run_with(v: ConeVariables, steps: &[f64], inputs: impl FnMut(f64, &mut ConeVariables)) -> Run {
+    run_from(0.0, v, steps, inputs)
+}
+
+/// As [`run_with`], starting at `t0`.
+fn run_from(
+    t0: f64,
     mut v: ConeVariables,
     steps: &[f64],
     mut inputs: impl FnMut(f64, &mut ConeVariables),
 ) -> Run {
-    let experiment = Experiment::default();
-    inputs(0.0, &mut v);
-    let mut cone = Cone::initialize(&v, &experiment).expect("valid parameters");
+    let experiment = Experiment {
+        start_time: t0,
+        ..Experiment::default()
+    };
+    inputs(t0, &mut v);
+    let mut cone =
+        Cone::initialize(&v, &experiment, &mut StepReport::default()).expect("valid parameters");
     cone.write_outputs(&mut v);
-    let mut samples = vec![(0.0, v.clone())];
+    let mut samples = vec![(t0, v.clone())];
     let mut events = Vec::new();
     let mut report = StepReport::default();
-    let mut t = 0.0;
+    let mut t = t0;
     for &h in steps {
         inputs(t, &mut v);
         t += h;
@@ -151,6 +161,34 @@ fn f1_engagement_locks_at_the_analytic_time() {
             "E_loss {}",
             end.E_loss
         );
+    }
+}
+
+#[test]
+fn lock_time_does_not_depend_on_a_communication_point_just_before_it() {
+    // A communication point 2.3e-6 s before the lock, where |w| = 9e-4 < w_tol: the slip is
+    // heading for zero, so the lock waits for the located crossing.
+    let r = run_with(f1(), &[0.256408, 1.0 - 0.256408], |_, _| {});
+    assert_eq!(r.events.len(), 1);
+    assert!(
+        (r.events[0].t - 100.0 / 390.0).abs() < 1e-12,
+        "{}",
+        r.events[0].t
+    );
+}
+
+#[test]
+fn tiny_velocity_tolerance_still_locks_at_the_crossing() {
+    // At t0 = 1000 s the located crossing leaves a slip of a few 1e-11 rad/s, far above
+    // w_tol; the clutch must lock there all the same and friction must never drive the slip.
+    for (w_tol, c_visc) in [(1e-9, 0.0), (1e-14, 0.1)] {
+        let mut v = ConeVariables::default();
+        (v.w_tol, v.c_visc, v.tau_B) = (w_tol, c_visc, 2.0);
+        let r = run_from(1000.0, v, &uniform(1e-3, 1.0), |_, _| {});
+        assert_eq!(r.events.len(), 1, "w_tol {w_tol}: {:?}", r.events);
+        assert_eq!(r.events[0].transition.to, "Locked");
+        let end = r.last();
+        assert!(end.locked && end.E_loss > 0.0, "w_tol {w_tol}");
     }
 }
 
@@ -323,14 +361,14 @@ fn step_size_independence() {
 fn initial_state_locked_needs_equal_speeds_and_unlocks_at_once_if_it_cannot_hold() {
     let mut v = f1();
     v.initial_state = 2;
-    let e = Cone::initialize(&v, &Experiment::default()).unwrap_err();
+    let e = Cone::initialize(&v, &Experiment::default(), &mut StepReport::default()).unwrap_err();
     assert_eq!(
         e,
         "initial_state = Locked requires w_B_start (100) to equal w_F_start (0)"
     );
     v.w_B_start = 0.0;
     v.tau_B = 100.0; // tau_req = 80 > tau_S = 25
-    let cone = Cone::initialize(&v, &Experiment::default()).unwrap();
+    let cone = Cone::initialize(&v, &Experiment::default(), &mut StepReport::default()).unwrap();
     cone.write_outputs(&mut v);
     assert!(!v.locked && v.mode == -1);
 }
@@ -341,7 +379,8 @@ fn normal_force_clamping_and_threshold() {
     v.F_threshold = 10.0;
     for (n, f_n) in [(-5.0, 0.0), (5.0, 0.0), (10.0, 10.0), (50.0, 50.0)] {
         v.N = n;
-        let cone = Cone::initialize(&v, &Experiment::default()).unwrap();
+        let cone =
+            Cone::initialize(&v, &Experiment::default(), &mut StepReport::default()).unwrap();
         cone.write_outputs(&mut v);
         assert_eq!(v.F_N, f_n, "N = {n}");
         assert_eq!(v.tau_K, 0.2 * f_n);
@@ -395,7 +434,7 @@ fn invalid_parameters_are_rejected_with_name_value_and_rule() {
         let mut v = ConeVariables::default();
         change(&mut v);
         assert_eq!(
-            Cone::initialize(&v, &Experiment::default()).unwrap_err(),
+            Cone::initialize(&v, &Experiment::default(), &mut StepReport::default()).unwrap_err(),
             message
         );
     }
@@ -403,10 +442,10 @@ fn invalid_parameters_are_rejected_with_name_value_and_rule() {
         alpha: 2.0,
         ..Default::default()
     };
-    let e = Cone::initialize(&v, &Experiment::default()).unwrap_err();
+    let e = Cone::initialize(&v, &Experiment::default(), &mut StepReport::default()).unwrap_err();
     assert!(e.starts_with("alpha (2 rad = 114.59"), "{e}");
     v = ConeVariables::default();
     v.shift_linkage_model = 2;
-    let e = Cone::initialize(&v, &Experiment::default()).unwrap_err();
+    let e = Cone::initialize(&v, &Experiment::default(), &mut StepReport::default()).unwrap_err();
     assert!(e.contains("ConservingPort (2) is not available yet"), "{e}");
 }

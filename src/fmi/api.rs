@@ -115,7 +115,22 @@ pub unsafe extern "C" fn fmi2Instantiate(
             loggingOn,
         )
     };
-    catch_unwind(AssertUnwindSafe(body)).unwrap_or(ptr::null_mut())
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or_else(|panic| {
+        // SAFETY: FMI calling conventions, see above.
+        if let Some(f) = unsafe { functions.as_ref() } {
+            let log = Logger::new(
+                f.logger,
+                f.componentEnvironment,
+                c"fmi2Instantiate".into(),
+                true,
+            );
+            let what = ffi::panic_message(panic.as_ref());
+            log.error(&format!(
+                "fmi2Instantiate: internal error ({what}); no instance created"
+            ));
+        }
+        ptr::null_mut()
+    })
 }
 
 /// # Safety
@@ -286,9 +301,11 @@ unsafe fn get_values<T>(
     // SAFETY: the caller's contract.
     unsafe {
         with_instance(c, f, |comp| {
-            let vr = arg!(comp, f, slice(vr, nvr, "vr"));
+            // The references are copied before any value is written: an importer may pass
+            // overlapping arrays (reading in place), and the two slices must not alias.
+            let vr = arg!(comp, f, slice(vr, nvr, "vr")).to_vec();
             let out = arg!(comp, f, slice_mut(value, nvr, "value"));
-            comp.get(f, vr, &mut |i, v| out[i] = convert(v))
+            comp.get(f, &vr, &mut |i, v| out[i] = convert(v))
         })
     }
 }

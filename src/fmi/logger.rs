@@ -15,7 +15,7 @@ use crate::instance::Status;
 pub const CATEGORIES: [(&str, &str); 4] = [
     (
         "logEvents",
-        "Mode changes located inside a step (lock, unlock, reversal) with their times",
+        "Mode changes (lock, unlock, reversal) with the times they are located at",
     ),
     (
         "logStatusWarning",
@@ -27,7 +27,7 @@ pub const CATEGORIES: [(&str, &str); 4] = [
     ),
     (
         "logAll",
-        "Everything, including each life-cycle call and integrator statistics per step",
+        "All messages, including each life-cycle call and integrator statistics per step",
     ),
 ];
 
@@ -84,19 +84,17 @@ impl Logger {
             && (self.enabled[category as usize] || self.enabled[Category::All as usize])
     }
 
-    /// `fmi2SetDebugLogging`: an empty list switches the debug categories (`logEvents`,
-    /// `logAll`); named categories are switched individually. Unknown names are an error
-    /// naming them, and change nothing.
+    /// `fmi2SetDebugLogging` (FMI 2.0 section 2.1.5). `loggingOn` with an empty list enables
+    /// every category; with a list, exactly the listed debug categories (`logEvents`,
+    /// `logAll`) are enabled, and listed status categories too. Switching off with an empty
+    /// list disables the debug categories, with a list the listed ones. Error and warning
+    /// reports stay on unless switched off by name: a user must see why a call failed.
+    /// Unknown names are an error naming them, and change nothing.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled[Category::Events as usize] = on;
-            self.enabled[Category::All as usize] = on;
-            return Ok(());
-        }
-        let mut indices = Vec::with_capacity(categories.len());
+        let mut listed = [false; 4];
         for name in categories {
             match CATEGORIES.iter().position(|(c, _)| c == name) {
-                Some(i) => indices.push(i),
+                Some(i) => listed[i] = true,
                 None => {
                     let known: Vec<&str> = CATEGORIES.iter().map(|(c, _)| *c).collect();
                     return Err(format!(
@@ -107,8 +105,17 @@ impl Logger {
                 }
             }
         }
-        for i in indices {
-            self.enabled[i] = on;
+        let is_debug = |i: usize| i == Category::Events as usize || i == Category::All as usize;
+        for (i, (enabled, listed)) in self.enabled.iter_mut().zip(listed).enumerate() {
+            if categories.is_empty() {
+                if on || is_debug(i) {
+                    *enabled = on;
+                }
+            } else if listed {
+                *enabled = on;
+            } else if on && is_debug(i) {
+                *enabled = false;
+            }
         }
         Ok(())
     }

@@ -80,7 +80,12 @@ pub trait Model: Sized + Clone + 'static {
 
     /// Validates the parameters and inputs and sets up the state at the start time
     /// (`fmi2ExitInitializationMode`). The error names the parameter, its value and the rule.
-    fn initialize(vars: &Self::Vars, experiment: &Experiment) -> Result<Self, String>;
+    /// The mode decision at the start time is recorded in `report` (for `logEvents`).
+    fn initialize(
+        vars: &Self::Vars,
+        experiment: &Experiment,
+        report: &mut StepReport,
+    ) -> Result<Self, String>;
 
     /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
     /// message and leaves the model unchanged.
@@ -234,9 +239,23 @@ impl<M: Model> Instance<M> {
     /// Outputs as they would be after initialization with the current values (reading outputs
     /// during initialization mode).
     fn preview_outputs(&mut self) -> Result<(), String> {
-        let model = M::initialize(&self.vars, &self.experiment)?;
+        self.check_inputs()?;
+        let model = M::initialize(&self.vars, &self.experiment, &mut StepReport::default())?;
         model.write_outputs(&mut self.vars);
         Ok(())
+    }
+
+    /// Logs the mode changes of the last step (or of initialization) under `logEvents`.
+    fn log_events(&self) {
+        if self.log.enabled(Category::Events) {
+            for e in self.report.events() {
+                let text = format!(
+                    "t = {:.12}: {} -> {}",
+                    e.t, e.transition.from, e.transition.to
+                );
+                self.log.log(Status::Ok, Category::Events, &text);
+            }
+        }
     }
 
     /// A NaN or infinite input is rejected before the step; the message names it.
@@ -360,9 +379,10 @@ impl<M: Model> Component for Instance<M> {
         let f = Function::ExitInitializationMode;
         self.check_inputs()
             .map_err(|m| self.fail_into_error(f, &m))?;
-        let model =
-            M::initialize(&self.vars, &self.experiment).map_err(|m| self.fail_into_error(f, &m))?;
+        let model = M::initialize(&self.vars, &self.experiment, &mut self.report)
+            .map_err(|m| self.fail_into_error(f, &m))?;
         model.write_outputs(&mut self.vars);
+        self.log_events();
         self.last_successful_time = model.time();
         self.model = Some(model);
         self.state = State::StepComplete;
@@ -474,8 +494,9 @@ impl<M: Model> Component for Instance<M> {
                 ),
             ));
         }
+        // Rejected before anything changes: the instance stays usable at its last good state.
         if let Err(m) = self.check_inputs() {
-            return Err(self.fail_into_error(f, &m));
+            return Err(self.fail(f, &format!("rejected, nothing changed: {m}")));
         }
         let model = self.model.as_mut().expect("a model exists in StepComplete");
         if let Err(m) = model.do_step(&self.vars, t_end, &mut self.report) {
@@ -484,18 +505,7 @@ impl<M: Model> Component for Instance<M> {
         model.write_outputs(&mut self.vars);
         self.last_successful_time = t_end;
         let (accepted, rejected) = model.statistics();
-        if self.log.enabled(Category::Events) {
-            for e in self.report.events() {
-                self.log.log(
-                    Status::Ok,
-                    Category::Events,
-                    &format!(
-                        "t = {:.12}: {} -> {}",
-                        e.t, e.transition.from, e.transition.to
-                    ),
-                );
-            }
-        }
+        self.log_events();
         self.info(f, || {
             format!("t = {t_end}: {accepted} accepted, {rejected} rejected integrator steps so far")
         });

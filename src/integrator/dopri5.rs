@@ -169,7 +169,8 @@ impl<const N: usize> Dopri5<N> {
         sys.derivatives(t + h, &x1, &mut f1);
         let df: [f64; N] = std::array::from_fn(|i| f1[i] - self.k1[i]);
         let der2 = self.norm(&df, x, &zero) / h;
-        let der12 = der2.abs().max(dnf.sqrt());
+        // Hairer's DER12 = max(|f'|, |f|) in the same norm.
+        let der12 = der2.abs().max(dnf);
         let h1 = if der12 <= 1e-15 {
             (h * 1e-3).max(1e-6)
         } else {
@@ -204,6 +205,7 @@ impl<const N: usize> Dopri5<N> {
         }
         let h_min = 16.0 * f64::EPSILON * t.abs().max(1.0);
         let mut h = self.h;
+        let mut rejected = false;
         for _ in 0..MAX_ATTEMPTS {
             // Land exactly on t_end when the step would reach (or nearly reach) it.
             let last = t + 1.01 * h >= t_end;
@@ -217,7 +219,12 @@ impl<const N: usize> Dopri5<N> {
             if err <= 1.0 {
                 let fac = (err.powf(EXPO) / self.err_old.powf(BETA) / SAFETY)
                     .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                let h_next = h_try / fac;
+                // Right after a rejection the step may not grow (Hairer's DOPRI5).
+                let h_next = if rejected {
+                    (h_try / fac).min(h_try)
+                } else {
+                    h_try / fac
+                };
                 // A step shortened to land on t_end says nothing against the longer one.
                 self.h = if last { h_next.max(h) } else { h_next };
                 self.err_old = err.max(1e-4);
@@ -228,6 +235,7 @@ impl<const N: usize> Dopri5<N> {
                 return Ok(Accepted { t: t_new, x: x_new });
             }
             self.rejected += 1;
+            rejected = true;
             let fac = (err.powf(EXPO) / SAFETY).min(1.0 / FAC_MIN);
             h = h_try / fac;
             if !h.is_finite() || h < h_min {

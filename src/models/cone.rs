@@ -85,19 +85,19 @@ model_variables! {
         X: f64 = 0.0, Meta::output(&LENGTH);
 
         /// Inertia of the drive side B
-        J_B: f64 = 0.05, Meta::parameter(&INERTIA).min(0.0);
+        J_B: f64 = 0.05, Meta::parameter(&INERTIA);
         /// Inertia of the driven side F
-        J_F: f64 = 0.02, Meta::parameter(&INERTIA).min(0.0);
+        J_F: f64 = 0.02, Meta::parameter(&INERTIA);
         /// Initial speed of the drive shaft B
         w_B_start: f64 = 1500.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Initial speed of the driven shaft F
         w_F_start: f64 = 500.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Contact surface maximum diameter
-        d_o: f64 = 0.15, Meta::parameter(&LENGTH).min(0.0);
+        d_o: f64 = 0.15, Meta::parameter(&LENGTH);
         /// Contact surface minimum diameter (0 <= d_i < d_o)
         d_i: f64 = 0.10, Meta::parameter(&LENGTH).min(0.0);
         /// Cone half angle (0 < alpha <= 90 deg)
-        alpha: f64 = 12.0 * DEG, Meta::parameter(&ANGLE).min(0.0).max(90.0 * DEG);
+        alpha: f64 = 12.0 * DEG, Meta::parameter(&ANGLE).max(90.0 * DEG);
         /// How the normal force is applied
         shift_linkage_model: i32 = 1, Meta::enum_parameter(&SHIFT_LINKAGE_MODEL);
         /// Friction coefficient parameterization
@@ -105,9 +105,9 @@ model_variables! {
         /// Static friction coefficient (greater than mu_kinetic)
         mu_static: f64 = 0.35, Meta::parameter(&COEFFICIENT).min(0.0).tunable();
         /// Kinetic friction coefficient (greater than 0)
-        mu_kinetic: f64 = 0.3, Meta::parameter(&COEFFICIENT).min(0.0).tunable();
+        mu_kinetic: f64 = 0.3, Meta::parameter(&COEFFICIENT).tunable();
         /// Velocity tolerance: the clutch can lock only below this slip
-        w_tol: f64 = 0.001, Meta::parameter(&ANGULAR_VELOCITY).min(0.0);
+        w_tol: f64 = 0.001, Meta::parameter(&ANGULAR_VELOCITY);
         /// Normal force below which no friction torque acts
         F_threshold: f64 = 1.0, Meta::parameter(&FORCE).min(0.0).tunable();
         /// Viscous drag torque coefficient
@@ -135,9 +135,9 @@ model_variables! {
         /// Clutch state at the start
         initial_state: i32 = 1, Meta::enum_parameter(&INITIAL_STATE);
         /// Heat capacity of the clutch (thermal models)
-        thermal_mass: f64 = 50.0, Meta::parameter(&HEAT_CAPACITY).min(0.0);
+        thermal_mass: f64 = 50.0, Meta::parameter(&HEAT_CAPACITY);
         /// Initial temperature
-        temperature_start: f64 = 300.0, Meta::parameter(&TEMPERATURE).min(0.0);
+        temperature_start: f64 = 300.0, Meta::parameter(&TEMPERATURE);
         /// Initial shift linkage position (ConservingPort)
         delta_p_start: f64 = 0.0, Meta::parameter(&LENGTH);
         /// Axial clearance before the cone contacts the cup (ConservingPort)
@@ -394,34 +394,51 @@ impl Hybrid<NX> for Clutch {
         _t: f64,
         x: &mut [f64; NX],
     ) -> Result<Option<Transition>, integrator::StepError> {
+        let contact = self.contact(x);
+        Ok(self.switch(friction::next_mode(self.mode, &contact, self.p.w_tol), x))
+    }
+
+    /// Chatter means the slip keeps returning to zero: decide as at a located crossing (slip
+    /// taken as zero), so an engaged clutch within its static limit locks and otherwise the
+    /// slip continues the way the torques drive it.
+    fn settle(&mut self, _t: f64, x: &mut [f64; NX]) -> &'static str {
+        let at_zero = Contact {
+            w: 0.0,
+            ..self.contact(x)
+        };
+        self.switch(friction::next_mode(self.mode, &at_zero, self.p.w_tol), x);
+        self.mode.name()
+    }
+}
+
+impl Clutch {
+    /// What the mode decision needs at state `x`.
+    fn contact(&self, x: &[f64; NX]) -> Contact {
         let t = self.torques();
-        let contact = Contact {
+        let mut dx = [0.0; NX];
+        self.derivatives(0.0, x, &mut dx);
+        Contact {
             w: x[W_F] - x[W_B],
+            w_dot: dx[W_F] - dx[W_B],
             tau_s: t.tau_s,
             engaged: t.f_n > 0.0 && t.tau_k > 0.0,
             tau_req: self.required_torque(),
-        };
-        let from = self.mode;
-        Ok(friction::next_mode(from, &contact, self.p.w_tol).map(|to| {
-            if to == ClutchMode::Locked {
-                self.lock(x);
-            } else {
-                self.mode = to;
-            }
-            Transition {
-                from: from.name(),
-                to: to.name(),
-            }
-        }))
+        }
     }
 
-    /// Chatter at zero slip means stick: lock if the clutch is engaged and slow enough.
-    fn settle(&mut self, _t: f64, x: &mut [f64; NX]) -> &'static str {
-        let t = self.torques();
-        if t.tau_k > 0.0 && (x[W_F] - x[W_B]).abs() <= self.p.w_tol {
+    /// Enters mode `to` (merging the speeds when it is Locked).
+    fn switch(&mut self, to: Option<ClutchMode>, x: &mut [f64; NX]) -> Option<Transition> {
+        let to = to?;
+        let from = self.mode;
+        if to == ClutchMode::Locked {
             self.lock(x);
+        } else {
+            self.mode = to;
         }
-        self.mode.name()
+        Some(Transition {
+            from: from.name(),
+            to: to.name(),
+        })
     }
 }
 
@@ -441,7 +458,11 @@ impl Model for Cone {
         &DESCRIPTION
     }
 
-    fn initialize(v: &ConeVariables, experiment: &Experiment) -> Result<Cone, String> {
+    fn initialize(
+        v: &ConeVariables,
+        experiment: &Experiment,
+        report: &mut StepReport,
+    ) -> Result<Cone, String> {
         let p = Params::new(v)?;
         let locked = v.initial_state == 2;
         if locked && v.w_B_start != v.w_F_start {
@@ -481,8 +502,8 @@ impl Model for Cone {
         };
         // The mode at the start follows from the inputs (a Locked start that cannot hold
         // unlocks at once; an Unlocked start at zero slip may lock).
-        let mut report = StepReport::default();
-        integrator::event_iteration(&mut cone.clutch, cone.t, &mut cone.x, &mut report)
+        report.clear();
+        integrator::event_iteration(&mut cone.clutch, cone.t, &mut cone.x, report)
             .map_err(|e| e.message)?;
         Ok(cone)
     }
@@ -537,14 +558,17 @@ mod tests {
     }
 
     #[test]
-    fn chatter_guard_locks_an_engaged_clutch_at_near_zero_slip() {
+    fn chatter_guard_locks_an_engaged_clutch_within_its_static_limit() {
         let mut c = clutch(ClutchMode::SlipPositive);
         let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0];
         assert_eq!(c.settle(0.0, &mut x), "Locked");
         assert_eq!(x[W_B], x[W_F], "speeds merged");
+        // Beyond the static limit (tau_req = J_F tau_B / J = 20 N.m > tau_S = 10.7 N.m) the
+        // slip goes the way the torques drive it: F lags.
         let mut c = clutch(ClutchMode::SlipPositive);
-        let mut x = [0.0, 0.0, 100.0, 101.0, 0.0];
-        assert_eq!(c.settle(0.0, &mut x), "Slipping+", "too fast to lock");
+        c.u.tau_b = 70.0;
+        let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0];
+        assert_eq!(c.settle(0.0, &mut x), "Slipping-");
     }
 
     #[test]

@@ -53,6 +53,8 @@ impl ClutchMode {
 pub struct Contact {
     /// Slip `w_follower - w_base`.
     pub w: f64,
+    /// Slip acceleration `dw/dt` in the current mode (zero when locked).
+    pub w_dot: f64,
     /// Static friction limit `tau_S >= 0`: locked torque range `[-tau_S, tau_S]`.
     pub tau_s: f64,
     /// The clutch transmits friction torque (normal force and kinetic torque positive).
@@ -66,24 +68,38 @@ pub struct Contact {
 ///
 /// - Locked unlocks when `tau_req` leaves `[-tau_S, tau_S]`: above it the follower lags
 ///   (Slipping-), below it it leads (Slipping+).
-/// - Slipping locks when the clutch is engaged, `|w| <= w_tol` and `|tau_req| <= tau_S`.
-/// - Slipping that reached or passed `w = 0` without locking continues into the direction the
-///   torques drive it (the opposite slip direction when `|tau_req| > tau_S`; no dwell).
+/// - Slipping that reached or passed `w = 0` (a located crossing; the slip there is a few ulp
+///   on the far side, whatever `w_tol` is) locks when the clutch is engaged and
+///   `|tau_req| <= tau_S`; otherwise it continues into the direction the torques drive it
+///   (the opposite slip direction when `|tau_req| > tau_S`; no dwell).
+/// - Slipping within `|w| <= w_tol` of zero locks under the same torque test when the slip is
+///   not heading for zero in its mode (it would never cross). A slip heading for zero is left
+///   to its located crossing. **\[decision\]** This keeps the lock time independent of where
+///   the communication points fall (numerics.md), at the price of locking up to
+///   `w_tol / |w'|` later than at the first moment `|w| <= w_tol`.
 pub fn next_mode(mode: ClutchMode, c: &Contact, w_tol: f64) -> Option<ClutchMode> {
-    let holds = c.tau_req.abs() <= c.tau_s;
+    let holds = c.engaged && c.tau_req.abs() <= c.tau_s;
     let next = match mode {
         ClutchMode::Locked if c.tau_req > c.tau_s => ClutchMode::SlipNegative,
         ClutchMode::Locked if c.tau_req < -c.tau_s => ClutchMode::SlipPositive,
         ClutchMode::Locked => ClutchMode::Locked,
-        _ if c.engaged && holds && c.w.abs() <= w_tol => ClutchMode::Locked,
-        slipping if c.w * slipping.sign() > 0.0 => slipping,
-        // At or past w = 0: the torques decide the direction; none acting keeps it.
-        slipping => match c.tau_req {
-            t if t > 0.0 => ClutchMode::SlipNegative,
-            t if t < 0.0 => ClutchMode::SlipPositive,
-            _ if c.w != 0.0 => ClutchMode::slipping(c.w),
-            _ => slipping,
-        },
+        slipping => {
+            let at_zero = c.w * slipping.sign() <= 0.0;
+            let heading_for_zero = c.w * c.w_dot < 0.0;
+            if holds && (at_zero || (c.w.abs() <= w_tol && !heading_for_zero)) {
+                ClutchMode::Locked
+            } else if !at_zero {
+                slipping
+            } else {
+                // At or past w = 0: the torques decide the direction; none acting keeps it.
+                match c.tau_req {
+                    t if t > 0.0 => ClutchMode::SlipNegative,
+                    t if t < 0.0 => ClutchMode::SlipPositive,
+                    _ if c.w != 0.0 => ClutchMode::slipping(c.w),
+                    _ => slipping,
+                }
+            }
+        }
     };
     (next != mode).then_some(next)
 }
@@ -93,9 +109,11 @@ mod tests {
     use super::ClutchMode::*;
     use super::*;
 
+    /// A contact whose slip is heading away from zero (or standing still).
     fn contact(w: f64, tau_s: f64, tau_req: f64) -> Contact {
         Contact {
             w,
+            w_dot: 0.0,
             tau_s,
             engaged: tau_s > 0.0,
             tau_req,
@@ -140,6 +158,25 @@ mod tests {
             ..contact(5e-4, 10.0, 3.0)
         };
         assert_eq!(next_mode(SlipPositive, &free, 1e-3), None);
+    }
+
+    #[test]
+    fn a_located_crossing_locks_whatever_w_tol_is() {
+        // Slipping-, the located crossing leaves w a few ulp positive: far above w_tol = 1e-12.
+        let at_crossing = Contact {
+            w_dot: 390.0,
+            ..contact(3e-11, 25.0, 4.4)
+        };
+        assert_eq!(next_mode(SlipNegative, &at_crossing, 1e-12), Some(Locked));
+    }
+
+    #[test]
+    fn a_slip_heading_for_zero_is_left_to_its_crossing() {
+        let approaching = Contact {
+            w_dot: -390.0,
+            ..contact(5e-4, 25.0, 4.4)
+        };
+        assert_eq!(next_mode(SlipPositive, &approaching, 1e-3), None);
     }
 
     #[test]

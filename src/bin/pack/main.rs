@@ -93,7 +93,7 @@ fn cone_plots() -> Result<Vec<(&'static str, String)>, String> {
         stop_time: Some(exp.stop_time),
         tolerance: exp.tolerance,
     };
-    let mut cone = Cone::initialize(&v, &experiment)?;
+    let mut cone = Cone::initialize(&v, &experiment, &mut StepReport::default())?;
     cone.write_outputs(&mut v);
     let mut report = StepReport::default();
     let mut rows = vec![(exp.start_time, v.clone())];
