@@ -27,18 +27,9 @@ impl State {
 }
 
 impl fmt::Display for State {
+    /// The state's name as the standard writes it (the variant name).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let name = match self {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepComplete => "StepComplete",
-            State::StepFailed => "StepFailed",
-            State::StepCanceled => "StepCanceled",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        };
-        f.write_str(name)
+        fmt::Debug::fmt(self, f)
     }
 }
 
@@ -83,27 +74,18 @@ const fn states(list: &[State]) -> States {
 
 use State::*;
 
+impl States {
+    const fn without(self, s: State) -> States {
+        States(self.0 & !s.bit())
+    }
+}
+
 /// Every state but Fatal.
-const ALIVE: States = states(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+const ALIVE: States = states(&ALL).without(Fatal);
 /// States in which variable values can be read.
-const READABLE: States = states(&[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+const READABLE: States = ALIVE.without(Instantiated);
 const SETTABLE: States = states(&[Instantiated, InitializationMode, StepComplete]);
-const AFTER_STEP: States = states(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+const AFTER_STEP: States = READABLE.without(InitializationMode);
 
 /// The FMI functions that act on an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
