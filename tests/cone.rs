@@ -29,6 +29,17 @@ fn f1() -> ConeVariables {
     v
 }
 
+/// F5 parameters (numerics.md): F1's inertias and geometry, reversal without dwell.
+fn f5() -> ConeVariables {
+    let mut v = f1();
+    v.w_B_start = 10.0;
+    v.tau_B = -50.0;
+    v.tau_F = 0.0;
+    v.mu_kinetic = 0.05;
+    v.mu_static = 0.06;
+    v
+}
+
 /// A run sampled at its communication points.
 struct Run {
     samples: Vec<(f64, ConeVariables)>,
@@ -255,14 +266,7 @@ fn f4_unlocks_at_the_first_communication_point_past_the_ramp_crossing() {
 
 #[test]
 fn f5_reversal_without_dwell() {
-    let mut v = f1();
-    v.w_B_start = 10.0;
-    v.w_F_start = 0.0;
-    v.tau_B = -50.0;
-    v.tau_F = 0.0;
-    v.N = 100.0;
-    v.mu_kinetic = 0.05;
-    v.mu_static = 0.06;
+    let v = f5();
     for h in [1e-4, 1e-3, 0.004, 0.02] {
         let r = run(v.clone(), h, 0.02);
         assert_eq!(r.events.len(), 1, "one event, no lock");
@@ -311,15 +315,7 @@ fn check_invariants(v: ConeVariables, steps: &[f64], inputs: impl FnMut(f64, &mu
 fn f6_momentum_and_energy_balance() {
     check_invariants(f1(), &uniform(1e-3, 1.0), |_, _| {});
     check_invariants(f1(), &irregular(), |_, _| {});
-    let mut f5 = f1();
-    (
-        f5.w_B_start,
-        f5.tau_B,
-        f5.tau_F,
-        f5.mu_kinetic,
-        f5.mu_static,
-    ) = (10.0, -50.0, 0.0, 0.05, 0.06);
-    check_invariants(f5, &uniform(1e-3, 0.05), |_, _| {});
+    check_invariants(f5(), &uniform(1e-3, 0.05), |_, _| {});
     // Viscous drag and time-varying torques: slip, lock, unlock, relock.
     let mut v = f1();
     v.c_visc = 0.05;

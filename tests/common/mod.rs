@@ -3,8 +3,6 @@
 //! instance name, so tests running in parallel each read only their own messages); and
 //! [`Fmu`], the owner of one instance.
 
-#![allow(dead_code)] // not every test binary uses every helper
-
 use std::collections::HashMap;
 use std::ffi::{CStr, CString, c_char};
 use std::path::PathBuf;
@@ -20,7 +18,6 @@ pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
 pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
-pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
 // ---------------------------------------------------------------------------------------------
 // The library
