@@ -154,7 +154,8 @@ pub fn event_iteration<S: Hybrid<N>, const N: usize>(
 
 /// Integrates `sys` from `(t, x)` to `t_end`: an event iteration first (inputs may have
 /// changed at the communication point), then steps with event location. On return `t` is
-/// exactly `t_end`. No heap allocation.
+/// exactly `t_end`. No heap allocation. The caller restarts `solver` when it changed the
+/// right-hand side between calls (new inputs or parameters); a mode change here restarts it.
 pub fn advance<S: Hybrid<N>, const N: usize>(
     sys: &mut S,
     solver: &mut Dopri5<N>,
@@ -164,11 +165,12 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
     report: &mut StepReport,
 ) -> Result<(), StepError> {
     report.clear();
-    // The inputs may have changed: the stored derivative is stale.
-    solver.restart();
     let mut detect = event_iteration(sys, *t, x, report)?;
     if !detect {
         guard(sys, *t, x, report, "the event iteration did not settle");
+    }
+    if !report.events().is_empty() || report.chatter.is_some() {
+        solver.restart();
     }
     let mut g0 = sys.indicators(*t, x);
     while *t < t_end {

@@ -510,6 +510,7 @@ impl Model for Cone {
 
     fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {
         self.clutch.p = Params::new(v)?;
+        self.solver.restart();
         Ok(())
     }
 
@@ -519,7 +520,12 @@ impl Model for Cone {
         t_end: f64,
         report: &mut StepReport,
     ) -> Result<(), String> {
-        self.clutch.u = Inputs::new(v);
+        let u = Inputs::new(v);
+        // New inputs change the right-hand side: the integrator's stored derivative is stale.
+        if u != self.clutch.u {
+            self.clutch.u = u;
+            self.solver.restart();
+        }
         integrator::advance(
             &mut self.clutch,
             &mut self.solver,
