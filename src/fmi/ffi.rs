@@ -240,54 +240,13 @@ mod tests {
 
     use fmi_sys::fmi2::logger::callback_logger_handler;
     use fmi_sys::fmi2::*;
-    use serde::{Deserialize, Serialize};
 
     use super::*;
     use crate::fmi::api;
     use crate::fmi::logger::Logger;
-    use crate::instance::{Experiment, Instance, Model};
-    use crate::integrator::StepReport;
-    use crate::model_description::Description;
-    use crate::models::cone::{Cone, ConeVariables};
-
-    /// The Cone, but a step with `tau_B = 13` panics inside the model.
-    #[derive(Clone, Serialize, Deserialize)]
-    struct Panicky(Cone);
-
-    impl Model for Panicky {
-        type Vars = ConeVariables;
-        fn description() -> &'static Description<ConeVariables> {
-            Cone::description()
-        }
-        fn initialize(
-            v: &ConeVariables,
-            e: &Experiment,
-            r: &mut StepReport,
-        ) -> Result<Panicky, String> {
-            Cone::initialize(v, e, r).map(Panicky)
-        }
-        fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {
-            self.0.retune(v)
-        }
-        fn do_step(
-            &mut self,
-            v: &ConeVariables,
-            t_end: f64,
-            r: &mut StepReport,
-        ) -> Result<(), String> {
-            assert!(v.tau_B != 13.0, "provoked for the test");
-            self.0.do_step(v, t_end, r)
-        }
-        fn time(&self) -> f64 {
-            self.0.time()
-        }
-        fn write_outputs(&self, v: &mut ConeVariables) {
-            self.0.write_outputs(v)
-        }
-        fn statistics(&self) -> (u64, u64) {
-            self.0.statistics()
-        }
-    }
+    use crate::instance::{Instance, Model};
+    use crate::models::cone::Cone;
+    use crate::models::panicky::{Panicky, TRIGGER};
 
     /// What the logger callback forwarded to the `log` crate.
     static LOGGED: Mutex<Vec<(log::Level, String)>> = Mutex::new(Vec::new());
@@ -333,7 +292,7 @@ mod tests {
             assert_eq!(api::fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
             assert_eq!(api::fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);
             assert_eq!(api::fmi2DoStep(c, t, 1e-3, 1), fmi2Status_fmi2OK);
-            assert_eq!(api::fmi2SetReal(c, &tau_b, 1, &13.0), fmi2Status_fmi2OK);
+            assert_eq!(api::fmi2SetReal(c, &tau_b, 1, &TRIGGER), fmi2Status_fmi2OK);
             // The panic stays inside: fmi2Fatal, logged with the function and the reason.
             assert_eq!(api::fmi2DoStep(c, 1e-3, 1e-3, 1), fmi2Status_fmi2Fatal);
             // Poisoned: every call but fmi2FreeInstance is refused with fmi2Fatal.

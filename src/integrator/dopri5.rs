@@ -182,7 +182,7 @@ impl<const N: usize> Dopri5<N> {
         let h1 = if der12 <= 1e-15 {
             (h * 1e-3).max(1e-6)
         } else {
-            (0.01 / der12).powf(0.2)
+            libm::pow(0.01 / der12, 0.2)
         };
         let h = (100.0 * h).min(h1).min(h_max);
         // Derivatives too large to measure (norms overflowing to infinity) give no usable
@@ -225,7 +225,7 @@ impl<const N: usize> Dopri5<N> {
             }
             let (x_new, k7, err, stages) = self.attempt(sys, t, x, h_try);
             if err <= 1.0 {
-                let fac = (err.powf(EXPO) / self.err_old.powf(BETA) / SAFETY)
+                let fac = (libm::pow(err, EXPO) / libm::pow(self.err_old, BETA) / SAFETY)
                     .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 // Right after a rejection the step may not grow (Hairer's DOPRI5).
                 let h_next = if rejected {
@@ -244,7 +244,7 @@ impl<const N: usize> Dopri5<N> {
             }
             self.rejected += 1;
             rejected = true;
-            let fac = (err.powf(EXPO) / SAFETY).min(1.0 / FAC_MIN);
+            let fac = (libm::pow(err, EXPO) / SAFETY).min(1.0 / FAC_MIN);
             h = h_try / fac;
             if !h.is_finite() || h < h_min {
                 return Err(StepError::new(format!(
@@ -353,7 +353,7 @@ mod tests {
     #[test]
     fn oscillator_error_scales_with_tolerance() {
         let t_end = 10.0_f64;
-        let exact = [t_end.cos(), -t_end.sin()];
+        let exact = [libm::cos(t_end), -libm::sin(t_end)];
         for rtol in [1e-4, 1e-6, 1e-8, 1e-10] {
             let (x, _) = run(rtol, t_end);
             let err = (x[0] - exact[0]).abs().max((x[1] - exact[1]).abs());
@@ -371,8 +371,8 @@ mod tests {
         for k in 0..=10 {
             let t = d.t0 + d.h * f64::from(k) / 10.0;
             let x = d.at(t);
-            assert!((x[0] - t.cos()).abs() < 1e-7, "t {t}");
-            assert!((x[1] + t.sin()).abs() < 1e-7, "t {t}");
+            assert!((x[0] - libm::cos(t)).abs() < 1e-7, "t {t}");
+            assert!((x[1] + libm::sin(t)).abs() < 1e-7, "t {t}");
         }
         let end = d.at(a.t);
         assert!((end[0] - a.x[0]).abs() < 1e-15 && (end[1] - a.x[1]).abs() < 1e-15);

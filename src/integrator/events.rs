@@ -147,7 +147,7 @@ mod tests {
     #[test]
     fn nonlinear_root_within_tolerance() {
         // cos(t) - t has its root at 0.739085133215160641655...
-        let g = |t: f64| Indicators::from_slice(&[t.cos() - t]);
+        let g = |t: f64| Indicators::from_slice(&[libm::cos(t) - t]);
         let (_, t) = first_crossing(0.0, &g(0.0), 2.0, &g(2.0), g).unwrap();
         assert!((t - 0.739_085_133_215_160_6).abs() < 2e-13, "{t}");
     }

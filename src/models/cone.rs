@@ -415,7 +415,7 @@ struct Params {
 /// Effective friction radius of the cone including its wedge factor (cone.md section 2,
 /// after MapleSim's Cone Clutch): `(d_o^3 - d_i^3) / (3 sin(alpha) (d_o^2 - d_i^2))`.
 fn effective_radius(d_o: f64, d_i: f64, alpha: f64) -> f64 {
-    (d_o.powi(3) - d_i.powi(3)) / (3.0 * alpha.sin() * (d_o * d_o - d_i * d_i))
+    (d_o.powi(3) - d_i.powi(3)) / (3.0 * libm::sin(alpha) * (d_o * d_o - d_i * d_i))
 }
 
 impl Params {

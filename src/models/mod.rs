@@ -3,6 +3,8 @@
 pub mod cone;
 pub mod dog;
 pub mod friction_clutch;
+#[cfg(any(test, feature = "panic-test"))]
+pub mod panicky;
 pub mod shared;
 
 use crate::fmi::logger::Logger;
@@ -16,6 +18,9 @@ pub fn instantiate(guid: &str, log: Logger) -> Result<Box<dyn Component>, String
     let cone = &Cone::description().guid;
     let dog = &Dog::description().guid;
     if guid == cone {
+        #[cfg(feature = "panic-test")]
+        return Ok(Box::new(Instance::<panicky::Panicky>::new(log)));
+        #[cfg(not(feature = "panic-test"))]
         return Ok(Box::new(Instance::<Cone>::new(log)));
     }
     if guid == dog {

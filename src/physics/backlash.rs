@@ -353,7 +353,7 @@ impl Backlash {
         else {
             return false;
         };
-        let (u_max, v_max) = (u0.hypot(b_sin), v0.hypot(v_sin));
+        let (u_max, v_max) = (libm::hypot(u0, b_sin), libm::hypot(v0, v_sin));
         let eval = |theta: f64, w: f64| {
             let mut g = [0.0; 3];
             let n = self.indicators(regime, Relative { theta, w }, &mut g);
@@ -447,19 +447,19 @@ impl Motion {
             } => {
                 let (u, v) = match kind {
                     Oscillation::Under { wd, b_sin, v_sin } => {
-                        let decay = (-beta * dt).exp();
-                        let (sin, cos) = (wd * dt).sin_cos();
+                        let decay = libm::exp(-beta * dt);
+                        let (sin, cos) = libm::sincos(wd * dt);
                         (
                             decay * (u0 * cos + b_sin * sin),
                             decay * (v0 * cos + v_sin * sin),
                         )
                     }
                     Oscillation::Over { r1, r2, c1, c2 } => {
-                        let (e1, e2) = ((r1 * dt).exp(), (r2 * dt).exp());
+                        let (e1, e2) = (libm::exp(r1 * dt), libm::exp(r2 * dt));
                         (c1 * e1 + c2 * e2, r1 * c1 * e1 + r2 * c2 * e2)
                     }
                     Oscillation::Critical { d } => {
-                        let decay = (-beta * dt).exp();
+                        let decay = libm::exp(-beta * dt);
                         (decay * (u0 + d * dt), decay * (v0 - beta * d * dt))
                     }
                 };
@@ -486,7 +486,7 @@ impl Motion {
                     // g - g_eq = e^{-beta t} (p cos wd t + q sin wd t); g' = 0 where
                     // tan wd t = (wd q - beta p) / (beta q + wd p), every half period.
                     let (p, q) = (c_theta * u0 + c_w * v0, c_theta * b_sin + c_w * v_sin);
-                    let phase = (wd * q - beta * p).atan2(beta * q + wd * p);
+                    let phase = libm::atan2(wd * q - beta * p, beta * q + wd * p);
                     let t = phase.rem_euclid(std::f64::consts::PI) / wd;
                     if t > after {
                         t
@@ -497,7 +497,7 @@ impl Motion {
                 Oscillation::Over { r1, r2, c1, c2 } => {
                     // g - g_eq = p e^{r1 t} + q e^{r2 t}: one extremum at most.
                     let (p, q) = ((c_theta + c_w * r1) * c1, (c_theta + c_w * r2) * c2);
-                    first_after((-q * r2 / (p * r1)).ln() / (r1 - r2))
+                    first_after(libm::log(-q * r2 / (p * r1)) / (r1 - r2))
                 }
                 Oscillation::Critical { d } => {
                     // g - g_eq = e^{-beta t} (p + q t): its extremum at 1 / beta - p / q.

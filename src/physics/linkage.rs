@@ -97,7 +97,7 @@ impl Friction {
 
     /// The friction force at linkage speed `v_e`, positive against a positive speed.
     pub fn at(&self, v_e: f64) -> f64 {
-        self.force * (v_e / self.v_threshold).tanh()
+        self.force * libm::tanh(v_e / self.v_threshold)
     }
 
     /// The root of `damping v + self.at(v) = drive` (increasing in `v`): exact without friction,
@@ -123,7 +123,7 @@ impl Friction {
         // 1e-8 vt leaves an error of about 1e-16 vt.
         let done = 1e-8 * vt;
         for _ in 0..MAX_BALANCE_ITERATIONS {
-            let th = (v / vt).tanh();
+            let th = libm::tanh(v / vt);
             let g = damping * v + force * th - drive;
             if g > 0.0 {
                 hi = v;
@@ -177,7 +177,7 @@ impl Trajectory {
     /// Speed a time `dt` after the start: `v0 exp(-lambda dt)`.
     pub fn speed(&self, dt: f64) -> f64 {
         if self.lambda > 0.0 {
-            self.v0 * (-self.lambda * dt).exp()
+            self.v0 * libm::exp(-self.lambda * dt)
         } else {
             self.v0
         }
@@ -186,7 +186,7 @@ impl Trajectory {
     /// Position a time `dt` after the start.
     pub fn position(&self, dt: f64) -> f64 {
         if self.lambda > 0.0 {
-            self.x_e0 - self.reach * (-self.lambda * dt).exp_m1()
+            self.x_e0 - self.reach * libm::expm1(-self.lambda * dt)
         } else {
             self.x_e0 + self.v0 * dt
         }
@@ -387,7 +387,7 @@ mod tests {
         let (f, lambda): (f64, f64) = (80.0, 1e6 / 1100.0);
         let (pen0, pen_eq) = (1e-5, 80.0 / 1e6);
         for dt in [0.0_f64, 1e-4, 1e-3, 5e-3] {
-            let pen = pen_eq + (pen0 - pen_eq) * (-lambda * dt).exp();
+            let pen = pen_eq + (pen0 - pen_eq) * libm::exp(-lambda * dt);
             let path = l.trajectory(Some(0), 3e-3 + pen0, f);
             let x = path.position(dt);
             assert!((x - (3e-3 + pen)).abs() < 1e-17, "dt {dt}: {x}");

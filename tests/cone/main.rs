@@ -4,6 +4,9 @@
 //!
 //! One module per configuration kind; this file holds the run harness they share.
 
+// Expected values may use the platform's libm (.clippy.toml asks the library for libm::).
+#![allow(clippy::disallowed_methods)]
+
 mod engagement;
 mod linkage;
 mod tables;

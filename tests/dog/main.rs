@@ -2,6 +2,9 @@
 //! communication step sizes: the closed forms of each torque transmission model.
 //! `tests/python/test_dog_acceptance.py` runs cases through the packed FMU.
 
+// Expected values may use the platform's libm (.clippy.toml asks the library for libm::).
+#![allow(clippy::disallowed_methods)]
+
 mod approximation;
 mod backlash;
 mod backlash_law;

@@ -433,6 +433,7 @@ fn extreme(x: f64) -> bool {
 }
 
 /// A communication step size: mostly in (0, 0.05] s.
+#[allow(clippy::disallowed_methods)] // a scaling of random bits; .clippy.toml is for the library
 fn step_size(b: &mut Bytes) -> f64 {
     match b.u8() % 40 {
         0 => 0.0,

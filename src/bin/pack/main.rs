@@ -1,11 +1,12 @@
-//! Packs `fmu/Cone.fmu` and `fmu/Dog.fmu`, each with `modelDescription.xml`, the shared library as
-//! `binaries/linux64/<Model>.so`, `documentation/index.html` with plots of a run per kind of
+//! Packs `fmu/Cone.fmu` and `fmu/Dog.fmu`, each with `modelDescription.xml`, the shared library of
+//! each platform built (`binaries/linux64/<Model>.so`, `binaries/win64/<Model>.dll`),
+//! `documentation/index.html` with plots of a run per kind of
 //! configuration and the scenarios of `scenarios/` with their input files, and the reference
 //! result of the default experiment
 //! (`extra/org.fmi-standard.fmi-ls-ref/`, see [`mod@reference`]).
 //!
 //! ```text
-//! pack --lib target/release/libclutch_fmu.so --out fmu
+//! pack --lib linux64=<libclutch_fmu.so> --lib win64=<clutch_fmu.dll> --out fmu
 //! pack --write-model-descriptions modelDescription     # refresh the checked-in XML
 //! ```
 
@@ -37,13 +38,13 @@ fn main() -> ExitCode {
 }
 
 fn run(args: Vec<String>) -> Result<(), String> {
-    let mut lib = None;
+    let mut libs = Vec::new();
     let mut out = PathBuf::from("fmu");
     let mut md_dir = None;
     let mut it = args.into_iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--lib" => lib = it.next().map(PathBuf::from),
+            "--lib" => libs.push(platform_library(it.next())?),
             "--out" => out = it.next().map(PathBuf::from).ok_or("--out needs a folder")?,
             "--write-model-descriptions" => {
                 md_dir = Some(it.next().map(PathBuf::from).ok_or("needs a folder")?)
@@ -64,23 +65,56 @@ fn run(args: Vec<String>) -> Result<(), String> {
         }
         return Ok(());
     }
-    let lib = lib.ok_or("--lib <path to libclutch_fmu.so> is required")?;
-    let binary = std::fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+    if libs.is_empty() {
+        return Err("--lib PLATFORM=PATH is required (at least one platform)".into());
+    }
+    let mut binaries = Vec::new();
+    for ((platform, ext), path) in libs {
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        binaries.push((platform, ext, bytes));
+    }
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
 
     pack::<Cone>(
         &out,
-        &binary,
+        &binaries,
         include_str!("cone.html"),
         &cone_runs::plots()?,
     )?;
-    pack::<Dog>(&out, &binary, include_str!("dog.html"), &dog_runs::plots()?)
+    pack::<Dog>(
+        &out,
+        &binaries,
+        include_str!("dog.html"),
+        &dog_runs::plots()?,
+    )
 }
 
-/// Writes `<out>/<id>.fmu` and says so.
+/// The FMI 2.0 platforms this packer knows (FMI 2.0 section 2.3), with the file extension of
+/// their shared libraries.
+const PLATFORMS: [(&str, &str); 2] = [("linux64", "so"), ("win64", "dll")];
+
+/// `--lib PLATFORM=PATH`: the platform with its extension (one of [`PLATFORMS`]) and the
+/// library's path.
+fn platform_library(
+    arg: Option<String>,
+) -> Result<((&'static str, &'static str), PathBuf), String> {
+    let arg = arg.ok_or("--lib needs PLATFORM=PATH")?;
+    let (platform, path) = arg
+        .split_once('=')
+        .ok_or_else(|| format!("--lib {arg}: expected PLATFORM=PATH, e.g. linux64=lib.so"))?;
+    let known = PLATFORMS
+        .iter()
+        .find(|(p, _)| *p == platform)
+        .ok_or_else(|| {
+            format!("--lib {arg}: unknown platform {platform} (known: linux64, win64)")
+        })?;
+    Ok((*known, PathBuf::from(path)))
+}
+
+/// Writes `<out>/<id>.fmu` with the library of each platform in `binaries` and says so.
 fn pack<M: Model>(
     out: &Path,
-    binary: &[u8],
+    binaries: &[(&str, &str, Vec<u8>)],
     body: &str,
     plots: &[(&str, String)],
 ) -> Result<(), String> {
@@ -90,7 +124,6 @@ fn pack<M: Model>(
     let html = doc::page(d, body, plots, &scenarios.html);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), d.xml.clone().into_bytes()),
-        (format!("binaries/linux64/{id}.so"), binary.to_vec()),
         ("documentation/index.html".into(), html.into_bytes()),
         (
             format!("{}/fmi-ls-manifest.xml", reference::FOLDER),
@@ -101,10 +134,21 @@ fn pack<M: Model>(
             reference::default_result::<M>()?.into_bytes(),
         ),
     ];
+    let mut packed = Vec::new();
+    for (platform, ext, bytes) in binaries {
+        let name = format!("binaries/{platform}/{id}.{ext}");
+        packed.push(format!("{name} ({} bytes)", bytes.len()));
+        entries.push((name, bytes.clone()));
+    }
     entries.extend(scenarios.files);
     let path = out.join(format!("{id}.fmu"));
     write_fmu(&path, &entries)?;
-    println!("packed {} (GUID {})", path.display(), d.guid);
+    println!(
+        "packed {} (GUID {}) with {}",
+        path.display(),
+        d.guid,
+        packed.join(", ")
+    );
     Ok(())
 }
 
