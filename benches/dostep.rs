@@ -36,6 +36,11 @@
 //! contains the lock event, next to the median of the ordinary steps timed the same way.
 //! No logging (loggingOn = 0); a logger that prints warnings and errors is installed so that
 //! a failure is explained.
+//!
+//! `--compare LIB` (`scripts/bench` passes the host build `target/release/libclutch_fmu.so`):
+//! a second library of the same models, timed in the same run with its repetitions interleaved
+//! with the packed one's, so that both see the same machine load; the table adds its median
+//! and the ratio packed / LIB of the medians.
 
 use std::collections::HashMap;
 use std::ffi::CString;
@@ -380,7 +385,7 @@ fn guid_of(xml: &str) -> Option<&str> {
 
 impl Fmu {
     /// Extracts `binaries/linux64/<id>.so` of `fmu` into `dir` and loads it.
-    fn load<M: Model>(fmu: &Path, dir: &Path) -> Fmu {
+    fn extract<M: Model>(fmu: &Path, dir: &Path) -> Fmu {
         let id = M::description().info.identifier;
         let file = std::fs::File::open(fmu)
             .unwrap_or_else(|e| panic!("{}: {e} (run scripts/build first)", fmu.display()));
@@ -408,8 +413,13 @@ impl Fmu {
         std::fs::create_dir_all(dir).expect("a temporary directory");
         let path = dir.join(format!("{id}.so"));
         std::fs::write(&path, &binary).expect("the binary can be written");
-        // SAFETY: the project's own library, just packed.
-        let binding = unsafe { Fmi2Binding::new(&path) }
+        Fmu::load::<M>(&path)
+    }
+
+    /// Loads the library at `path` as the FMU of model `M`.
+    fn load<M: Model>(path: &Path) -> Fmu {
+        // SAFETY: a library of the project's own models.
+        let binding = unsafe { Fmi2Binding::new(path) }
             .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
         Fmu {
             instantiate: resolve(&binding.fmi2Instantiate, "fmi2Instantiate"),
@@ -428,7 +438,7 @@ impl Fmu {
             get_boolean: resolve(&binding.fmi2GetBoolean, "fmi2GetBoolean"),
             do_step: resolve(&binding.fmi2DoStep, "fmi2DoStep"),
             _binding: binding,
-            guid: CString::new(guid).expect("GUID without NUL"),
+            guid: CString::new(M::description().guid.as_str()).expect("GUID without NUL"),
             callbacks: Box::new(fmi2CallbackFunctions {
                 logger: Some(callback_logger_handler),
                 allocateMemory: None,
@@ -568,15 +578,23 @@ fn timer_overhead() -> f64 {
 }
 
 fn main() {
-    // `cargo bench` passes `--bench`; nothing to parse.
+    // `cargo bench` passes `--bench`; the only option of ours is `--compare LIB`.
+    let args: Vec<String> = std::env::args().collect();
+    let compare = args
+        .iter()
+        .position(|a| a == "--compare")
+        .map(|i| PathBuf::from(args.get(i + 1).expect("--compare needs a library path")));
     log::set_logger(&LOGGER).expect("the only logger");
     log::set_max_level(log::LevelFilter::Warn);
 
     let fmus = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu");
     let dir: PathBuf =
         std::env::temp_dir().join(format!("clutch-fmu-bench-{}", std::process::id()));
-    let cone = Fmu::load::<Cone>(&fmus.join("Cone.fmu"), &dir);
-    let dog = Fmu::load::<Dog>(&fmus.join("Dog.fmu"), &dir);
+    let cone = Fmu::extract::<Cone>(&fmus.join("Cone.fmu"), &dir);
+    let dog = Fmu::extract::<Dog>(&fmus.join("Dog.fmu"), &dir);
+    let other = compare
+        .as_ref()
+        .map(|lib| (Fmu::load::<Cone>(lib), Fmu::load::<Dog>(lib)));
 
     println!(
         "fmi2DoStep of Cone and Dog, loaded from {}/*.fmu ({} repetitions each, fresh instance \
@@ -584,26 +602,42 @@ fn main() {
         fmus.display(),
         REPETITIONS
     );
+    if let Some(lib) = &compare {
+        println!(
+            "compared with {} (repetitions interleaved; ratio = packed / compared, medians)",
+            lib.display()
+        );
+    }
     println!();
-    println!(
+    print!(
         "{:<24} {:>8} {:>8} {:>16} {:>22}",
         "scenario", "H [s]", "steps", "median ns/step", "min - max ns/step"
     );
-    println!("{}", "-".repeat(82));
+    if compare.is_some() {
+        print!(" {:>16} {:>7}", "compared median", "ratio");
+    }
+    println!();
+    println!("{}", "-".repeat(if compare.is_some() { 107 } else { 82 }));
     let mut lock_rows = Vec::new();
     for scenario in &SCENARIOS {
-        let fmu = match scenario.fmu {
-            Which::Cone => &cone,
-            Which::Dog => &dog,
+        let (fmu, compared) = match scenario.fmu {
+            Which::Cone => (&cone, other.as_ref().map(|o| &o.0)),
+            Which::Dog => (&dog, other.as_ref().map(|o| &o.1)),
         };
         for &h in &STEP_SIZES {
             let steps = (scenario.t_end / h).round() as usize;
             fmu.time_run(scenario, h, steps); // warm-up
-            let per_step: Vec<f64> = (0..REPETITIONS)
-                .map(|_| fmu.time_run(scenario, h, steps))
-                .collect();
+            compared.map(|c| c.time_run(scenario, h, steps));
+            let mut per_step = Vec::with_capacity(REPETITIONS);
+            let mut per_step_compared = Vec::with_capacity(REPETITIONS);
+            for _ in 0..REPETITIONS {
+                per_step.push(fmu.time_run(scenario, h, steps));
+                if let Some(c) = compared {
+                    per_step_compared.push(c.time_run(scenario, h, steps));
+                }
+            }
             let (median, min, max) = stats(&per_step);
-            println!(
+            print!(
                 "{:<24} {:>8.0e} {:>8} {:>16.1} {:>22}",
                 scenario.name,
                 h,
@@ -611,6 +645,11 @@ fn main() {
                 median,
                 format!("{min:.1} - {max:.1}")
             );
+            if compared.is_some() {
+                let (other_median, _, _) = stats(&per_step_compared);
+                print!(" {:>16.1} {:>7.3}", other_median, median / other_median);
+            }
+            println!();
             if scenario.lock_event {
                 let k = fmu.lock_step(scenario, h, steps);
                 let mut lock_times = Vec::with_capacity(REPETITIONS);

@@ -182,7 +182,7 @@ impl<const N: usize> Dopri5<N> {
         let h1 = if der12 <= 1e-15 {
             (h * 1e-3).max(1e-6)
         } else {
-            libm::pow(0.01 / der12, 0.2)
+            power(0.01 / der12, 0.2)
         };
         let h = (100.0 * h).min(h1).min(h_max);
         // Derivatives too large to measure (norms overflowing to infinity) give no usable
@@ -225,7 +225,7 @@ impl<const N: usize> Dopri5<N> {
             }
             let (x_new, k7, err, stages) = self.attempt(sys, t, x, h_try);
             if err <= 1.0 {
-                let fac = (libm::pow(err, EXPO) / libm::pow(self.err_old, BETA) / SAFETY)
+                let fac = (power(err, EXPO) / power(self.err_old, BETA) / SAFETY)
                     .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 // Right after a rejection the step may not grow (Hairer's DOPRI5).
                 let h_next = if rejected {
@@ -244,7 +244,7 @@ impl<const N: usize> Dopri5<N> {
             }
             self.rejected += 1;
             rejected = true;
-            let fac = (libm::pow(err, EXPO) / SAFETY).min(1.0 / FAC_MIN);
+            let fac = (power(err, EXPO) / SAFETY).min(1.0 / FAC_MIN);
             h = h_try / fac;
             if !h.is_finite() || h < h_min {
                 return Err(StepError::new(format!(
@@ -300,6 +300,14 @@ impl<const N: usize> Dopri5<N> {
         let err = self.norm(&e, x, &x_new);
         (x_new, k7, err, [k3, k4, k5, k6])
     }
+}
+
+/// `x^y` for `x >= 0` as `exp(y ln x)`, for the step-size controller: the same bits on every
+/// platform (libm, see `.clippy.toml`) at about the cost of glibc's `pow` (22 against 49 ns for
+/// `libm::pow`, measured on the development machine; three calls per attempted step). A
+/// heuristic's factor does not need `pow`'s last bit.
+fn power(x: f64, y: f64) -> f64 {
+    libm::exp(y * libm::log(x))
 }
 
 fn dense_from<const N: usize>(

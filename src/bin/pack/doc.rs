@@ -146,6 +146,7 @@ pub fn page<V: Default>(
     body: &str,
     plots: &[(&str, String)],
     scenarios: &str,
+    platforms: &[(&str, &str)],
 ) -> String {
     let info = d.info;
     let by = |c: Causality| -> Vec<&Field<V>> {
@@ -181,6 +182,11 @@ pub fn page<V: Default>(
         step = info.default_experiment.step_size,
         tol = info.default_experiment.tolerance,
     );
+    let binaries: Vec<String> = platforms
+        .iter()
+        .map(|(name, runs_on)| format!("<code>{name}</code> ({})", esc(runs_on)))
+        .collect();
+    let _ = writeln!(out, "<p>Binaries: {}.</p>", binaries.join(", "));
     out.push_str(body);
     for (caption, svg) in plots {
         let _ = write!(

@@ -69,9 +69,9 @@ fn run(args: Vec<String>) -> Result<(), String> {
         return Err("--lib PLATFORM=PATH is required (at least one platform)".into());
     }
     let mut binaries = Vec::new();
-    for ((platform, ext), path) in libs {
+    for (platform, path) in libs {
         let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        binaries.push((platform, ext, bytes));
+        binaries.push((platform, bytes));
     }
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
 
@@ -89,39 +89,56 @@ fn run(args: Vec<String>) -> Result<(), String> {
     )
 }
 
-/// The FMI 2.0 platforms this packer knows (FMI 2.0 section 2.3), with the file extension of
-/// their shared libraries.
-const PLATFORMS: [(&str, &str); 2] = [("linux64", "so"), ("win64", "dll")];
+/// An FMI 2.0 platform (FMI 2.0 section 2.3) that `scripts/build` builds for.
+struct Platform {
+    /// The folder under `binaries/`.
+    name: &'static str,
+    /// The file extension of its shared libraries.
+    ext: &'static str,
+    /// Where the binary `scripts/build` makes for it loads (README "Platforms").
+    runs_on: &'static str,
+}
 
-/// `--lib PLATFORM=PATH`: the platform with its extension (one of [`PLATFORMS`]) and the
-/// library's path.
-fn platform_library(
-    arg: Option<String>,
-) -> Result<((&'static str, &'static str), PathBuf), String> {
+const PLATFORMS: [Platform; 2] = [
+    Platform {
+        name: "linux64",
+        ext: "so",
+        runs_on: "x86-64 Linux with glibc 2.17 or later",
+    },
+    Platform {
+        name: "win64",
+        ext: "dll",
+        runs_on: "x64 Windows 10 or later",
+    },
+];
+
+/// `--lib PLATFORM=PATH`: the platform (one of [`PLATFORMS`]) and the library's path.
+fn platform_library(arg: Option<String>) -> Result<(&'static Platform, PathBuf), String> {
     let arg = arg.ok_or("--lib needs PLATFORM=PATH")?;
     let (platform, path) = arg
         .split_once('=')
         .ok_or_else(|| format!("--lib {arg}: expected PLATFORM=PATH, e.g. linux64=lib.so"))?;
     let known = PLATFORMS
         .iter()
-        .find(|(p, _)| *p == platform)
+        .find(|p| p.name == platform)
         .ok_or_else(|| {
             format!("--lib {arg}: unknown platform {platform} (known: linux64, win64)")
         })?;
-    Ok((*known, PathBuf::from(path)))
+    Ok((known, PathBuf::from(path)))
 }
 
 /// Writes `<out>/<id>.fmu` with the library of each platform in `binaries` and says so.
 fn pack<M: Model>(
     out: &Path,
-    binaries: &[(&str, &str, Vec<u8>)],
+    binaries: &[(&Platform, Vec<u8>)],
     body: &str,
     plots: &[(&str, String)],
 ) -> Result<(), String> {
     let d = M::description();
     let id = d.info.identifier;
     let scenarios = scenarios::section(id)?;
-    let html = doc::page(d, body, plots, &scenarios.html);
+    let platforms: Vec<(&str, &str)> = binaries.iter().map(|(p, _)| (p.name, p.runs_on)).collect();
+    let html = doc::page(d, body, plots, &scenarios.html, &platforms);
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), d.xml.clone().into_bytes()),
         ("documentation/index.html".into(), html.into_bytes()),
@@ -135,8 +152,8 @@ fn pack<M: Model>(
         ),
     ];
     let mut packed = Vec::new();
-    for (platform, ext, bytes) in binaries {
-        let name = format!("binaries/{platform}/{id}.{ext}");
+    for (platform, bytes) in binaries {
+        let name = format!("binaries/{}/{id}.{}", platform.name, platform.ext);
         packed.push(format!("{name} ({} bytes)", bytes.len()));
         entries.push((name, bytes.clone()));
     }
