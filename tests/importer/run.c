@@ -31,39 +31,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _WIN32
-#include <windows.h>
-typedef HMODULE Library;
-static Library open_library(const char *path) { return LoadLibraryA(path); }
-static void load_error(void) { fprintf(stderr, "run: LoadLibrary error %lu\n", GetLastError()); }
-static void *symbol(Library lib, const char *name) { return (void *)GetProcAddress(lib, name); }
-#else
-#include <dlfcn.h>
-typedef void *Library;
-static Library open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void load_error(void) { fprintf(stderr, "run: %s\n", dlerror()); }
-static void *symbol(Library lib, const char *name) { return dlsym(lib, name); }
-#endif
+#include "library.h"
 
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef char fmi2Byte;
-typedef int fmi2Status; /* 0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal */
 
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
-
-static void logger(void *env, const char *name, fmi2Status status, const char *category,
-                   const char *message, ...) {
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
     (void)env;
     va_list args;
     va_start(args, message);
@@ -126,16 +98,6 @@ static void print_real(double x) {
     printf(" %016" PRIx64, bits);
 }
 
-static Library lib;
-static void *need(const char *name) {
-    void *f = symbol(lib, name);
-    if (!f) {
-        fprintf(stderr, "run: the library does not export %s\n", name);
-        exit(2);
-    }
-    return f;
-}
-#define F(type, name) type name = (type)need(#name)
 
 int main(int argc, char **argv) {
     if (argc < 3) usage("needs LIBRARY GUID");
@@ -165,50 +127,10 @@ int main(int argc, char **argv) {
         } else usage("unknown option");
     }
 
-    lib = open_library(argv[1]);
-    if (!lib) {
-        fprintf(stderr, "run: cannot load %s\n", argv[1]);
-        load_error();
-        return 2;
-    }
-    typedef fmi2Component (*Inst)(const char *, int, const char *, const char *,
-                                  const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
-    typedef fmi2Status (*C)(fmi2Component);
-    typedef fmi2Status (*Setup)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
-    typedef fmi2Status (*Step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
-    typedef fmi2Status (*GetR)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Real *);
-    typedef fmi2Status (*SetR)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Real *);
-    typedef fmi2Status (*GetI)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Integer *);
-    typedef fmi2Status (*SetI)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Integer *);
-    typedef fmi2Status (*GetS)(fmi2Component, fmi2FMUstate *);
-    typedef fmi2Status (*SetS)(fmi2Component, fmi2FMUstate);
-    typedef fmi2Status (*Size)(fmi2Component, fmi2FMUstate, size_t *);
-    typedef fmi2Status (*Ser)(fmi2Component, fmi2FMUstate, fmi2Byte *, size_t);
-    typedef fmi2Status (*Des)(fmi2Component, const fmi2Byte *, size_t, fmi2FMUstate *);
-    typedef void (*Free)(fmi2Component);
-    F(Inst, fmi2Instantiate);
-    F(Setup, fmi2SetupExperiment);
-    F(C, fmi2EnterInitializationMode);
-    F(C, fmi2ExitInitializationMode);
-    F(Step, fmi2DoStep);
-    F(GetR, fmi2GetReal);
-    F(SetR, fmi2SetReal);
-    F(GetI, fmi2GetInteger);
-    F(SetI, fmi2SetInteger);
-    F(GetI, fmi2GetBoolean); /* fmi2Boolean is an int */
-    F(SetI, fmi2SetBoolean);
-    F(GetS, fmi2GetFMUstate);
-    F(SetS, fmi2SetFMUstate);
-    F(GetS, fmi2FreeFMUstate);
-    F(Size, fmi2SerializedFMUstateSize);
-    F(Ser, fmi2SerializeFMUstate);
-    F(Des, fmi2DeSerializeFMUstate);
-    F(C, fmi2Terminate);
-    F(Free, fmi2FreeInstance);
-
+    load_library(argv[1]);
     static fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
-    fmi2Component c = fmi2Instantiate("run", 1 /* fmi2CoSimulation */, argv[2], "file:///",
-                                      &callbacks, 0, 0);
+    fmi2Component c = fmi2Instantiate("run", fmi2CoSimulation, argv[2], "file:///", &callbacks,
+                                      fmi2False, fmi2False);
     if (!c) {
         printf("status fmi2Instantiate NULL\n");
         return 3;
@@ -217,11 +139,11 @@ int main(int argc, char **argv) {
 #define CHECK(call, name)                                                                  \
     do {                                                                                   \
         fmi2Status s_ = (call);                                                            \
-        if (s_ != 0) {                                                                     \
+        if (s_ != fmi2OK) {                                                                \
             printf("status %s %d", name, s_);                                              \
             print_real(t);                                                                 \
             printf("\n");                                                                  \
-            if (s_ > 1) {                                                                  \
+            if (s_ > fmi2Warning) {                                                        \
                 fmi2FreeInstance(c);                                                       \
                 return 3;                                                                  \
             }                                                                              \
@@ -234,7 +156,7 @@ int main(int argc, char **argv) {
         else if (start_types[i] == 'i') CHECK(fmi2SetInteger(c, &starts[i].vr, 1, &n), "fmi2SetInteger");
         else CHECK(fmi2SetBoolean(c, &starts[i].vr, 1, &n), "fmi2SetBoolean");
     }
-    CHECK(fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, stop), "fmi2SetupExperiment");
+    CHECK(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2True, stop), "fmi2SetupExperiment");
     CHECK(fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode");
     CHECK(fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode");
 
@@ -286,12 +208,12 @@ int main(int argc, char **argv) {
             free(bytes);
             CHECK(fmi2FreeFMUstate(c, &state), "fmi2FreeFMUstate");
         }
-        fmi2Status s = fmi2DoStep(c, t, h, 1);
-        if (s != 0) {
+        fmi2Status s = fmi2DoStep(c, t, h, fmi2True);
+        if (s != fmi2OK) {
             printf("status fmi2DoStep %d", s);
             print_real(t);
             printf("\n");
-            if (s > 1) {
+            if (s > fmi2Warning) {
                 fmi2Real x;
                 fmi2ValueReference vr = n_records ? records[0].vr : 0;
                 printf("status fmi2GetReal %d", fmi2GetReal(c, &vr, 1, &x));

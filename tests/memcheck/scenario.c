@@ -5,31 +5,15 @@
  *
  * usage: scenario <library.so> <Cone GUID> <Dog GUID>
  */
-#include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef char fmi2Byte;
-typedef int fmi2Status; /* 0 OK, 1 Warning, 2 Discard, 3 Error, 4 Fatal */
+#include "../importer/library.h"
 
-typedef struct {
-    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
-
-static void logger(void *env, const char *name, fmi2Status status, const char *category,
-                   const char *message, ...) {
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
     (void)env;
     (void)category;
     if (status >= 3) { /* errors are expected on the error path; show them briefly */
@@ -42,16 +26,6 @@ static void logger(void *env, const char *name, fmi2Status status, const char *c
     }
 }
 
-static void *lib;
-static void *sym(const char *name) {
-    void *f = dlsym(lib, name);
-    if (!f) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(2);
-    }
-    return f;
-}
-
 static int failures;
 static void expect(const char *what, fmi2Status got, fmi2Status want) {
     if (got != want) {
@@ -60,45 +34,11 @@ static void expect(const char *what, fmi2Status got, fmi2Status want) {
     }
 }
 
-#define F(type, name) type name = (type)sym(#name)
-
 static fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
 
 /* Runs one model: `bad_vr` gets `bad` to provoke an initialization error. */
 static void scenario(const char *guid, const char *name, fmi2ValueReference bad_vr, fmi2Real bad) {
-    typedef fmi2Component (*Inst)(const char *, int, const char *, const char *,
-                                  const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);
-    typedef fmi2Status (*C)(fmi2Component);
-    typedef fmi2Status (*Setup)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
-    typedef fmi2Status (*Step)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
-    typedef fmi2Status (*GetR)(fmi2Component, const fmi2ValueReference *, size_t, fmi2Real *);
-    typedef fmi2Status (*SetR)(fmi2Component, const fmi2ValueReference *, size_t, const fmi2Real *);
-    typedef fmi2Status (*GetS)(fmi2Component, fmi2FMUstate *);
-    typedef fmi2Status (*SetS)(fmi2Component, fmi2FMUstate);
-    typedef fmi2Status (*Size)(fmi2Component, fmi2FMUstate, size_t *);
-    typedef fmi2Status (*Ser)(fmi2Component, fmi2FMUstate, fmi2Byte *, size_t);
-    typedef fmi2Status (*Des)(fmi2Component, const fmi2Byte *, size_t, fmi2FMUstate *);
-    typedef fmi2Status (*Dbg)(fmi2Component, fmi2Boolean, size_t, const char *const *);
-    typedef void (*Free)(fmi2Component);
-    F(Inst, fmi2Instantiate);
-    F(Setup, fmi2SetupExperiment);
-    F(C, fmi2EnterInitializationMode);
-    F(C, fmi2ExitInitializationMode);
-    F(Step, fmi2DoStep);
-    F(GetR, fmi2GetReal);
-    F(SetR, fmi2SetReal);
-    F(GetS, fmi2GetFMUstate);
-    F(SetS, fmi2SetFMUstate);
-    F(GetS, fmi2FreeFMUstate);
-    F(Size, fmi2SerializedFMUstateSize);
-    F(Ser, fmi2SerializeFMUstate);
-    F(Des, fmi2DeSerializeFMUstate);
-    F(Dbg, fmi2SetDebugLogging);
-    F(C, fmi2Reset);
-    F(C, fmi2Terminate);
-    F(Free, fmi2FreeInstance);
-
-    fmi2Component c = fmi2Instantiate(name, 1 /* fmi2CoSimulation */, guid, "file:///tmp", &callbacks, 0, 1);
+    fmi2Component c = fmi2Instantiate(name, fmi2CoSimulation, guid, "file:///tmp", &callbacks, fmi2False, fmi2True);
     if (!c) {
         fprintf(stderr, "fmi2Instantiate(%s) failed\n", name);
         failures++;
@@ -159,11 +99,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: %s library.so cone-guid dog-guid cone-bad-vr dog-bad-vr\n", argv[0]);
         return 2;
     }
-    lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
-        return 2;
-    }
+    load_library(argv[1]);
     /* Cone: mu_static below mu_kinetic; Dog: J_R = 0. */
     scenario(argv[2], "memcheck-cone", (fmi2ValueReference)atoi(argv[4]), 0.1);
     scenario(argv[3], "memcheck-dog", (fmi2ValueReference)atoi(argv[5]), 0.0);

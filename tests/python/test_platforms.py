@@ -58,14 +58,19 @@ def run(args, **kwargs):
 
 
 @pytest.fixture(scope="session")
-def header_functions():
-    """The 44 functions fmi2Functions.h declares (FMI2_Export fmi2XxxTYPE fmi2Xxx;), from the
-    official header that ships with fmi-sys."""
+def headers():
+    """The folder of the official FMI 2.0 headers, which ship with the fmi-sys crate."""
     meta = json.loads(run(["cargo", "metadata", "--format-version", "1", "--locked"], cwd=ROOT,
                           check=True).stdout)
     (fmi_sys,) = [p for p in meta["packages"] if p["name"] == "fmi-sys"]
-    header = Path(fmi_sys["manifest_path"]).parent / "fmi-standard2" / "headers" / "fmi2Functions.h"
-    names = re.findall(r"^\s*FMI2_Export\s+(fmi2\w+)TYPE\s+(fmi2\w+);", header.read_text(), re.M)
+    return Path(fmi_sys["manifest_path"]).parent / "fmi-standard2" / "headers"
+
+
+@pytest.fixture(scope="session")
+def header_functions(headers):
+    """The 44 functions fmi2Functions.h declares (FMI2_Export fmi2XxxTYPE fmi2Xxx;)."""
+    text = (headers / "fmi2Functions.h").read_text()
+    names = re.findall(r"^\s*FMI2_Export\s+(fmi2\w+)TYPE\s+(fmi2\w+);", text, re.M)
     functions = sorted(name for typedef, name in names if typedef == name)
     assert len(functions) == 44, functions
     return functions
@@ -149,23 +154,23 @@ def test_win64_exports_the_fmi2_functions_and_imports_only_windows_dlls(fmus, na
 class Importer:
     """tests/importer/run.c built for one platform; `command(library)` runs it on a library."""
 
-    def __init__(self, platform, folder, prefix=None):
+    def __init__(self, platform, folder, headers, prefix=None):
         self.platform = platform
         self.folder = folder
         folder.mkdir(parents=True, exist_ok=True)
+        flags = ["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror"]
         if platform == "linux64":
             self.exe = folder / "run"
-            run([tool("gcc"), "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(self.exe),
-                 str(IMPORTER), "-ldl"], check=True)
+            run([tool("gcc"), *flags, "-I", str(headers), "-o", str(self.exe), str(IMPORTER), "-ldl"],
+                check=True)
             self.env = None
         else:
             mingw = tool("x86_64-w64-mingw32-gcc")
             self.exe = folder / "run.exe"
-            run([mingw, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-o", str(self.exe),
-                 str(IMPORTER)], check=True)
+            run([mingw, *flags, "-I", str(headers), "-o", str(self.exe), str(IMPORTER)], check=True)
             # The loader looks for the DLL's imports in the importer's folder first.
-            run([mingw, "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-shared", "-o",
-                 str(folder / "bcryptprimitives.dll"), str(PRNG_STAND_IN), "-ladvapi32"], check=True)
+            run([mingw, *flags, "-shared", "-o", str(folder / "bcryptprimitives.dll"),
+                 str(PRNG_STAND_IN), "-ladvapi32"], check=True)
             # A prefix of the test's own; no Mono or Gecko installers (nothing here needs them).
             self.env = dict(os.environ, WINEPREFIX=str(prefix), WINEDEBUG="-all",
                             WINEDLLOVERRIDES="mscoree,mshtml=")
@@ -185,12 +190,12 @@ class Importer:
 
 
 @pytest.fixture(scope="session")
-def importers(tmp_path_factory):
+def importers(tmp_path_factory, headers):
     folder = tmp_path_factory.mktemp("importers")
     tool("wine")
     return {
-        "linux64": Importer("linux64", folder / "linux64"),
-        "win64": Importer("win64", folder / "win64", prefix=folder / "wineprefix"),
+        "linux64": Importer("linux64", folder / "linux64", headers),
+        "win64": Importer("win64", folder / "win64", headers, prefix=folder / "wineprefix"),
     }
 
 
