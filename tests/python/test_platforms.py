@@ -199,11 +199,11 @@ def importers(tmp_path_factory, headers):
     }
 
 
-def input_value(rows, name, t):
-    """The value of input `name` at t in the rows [(time, {name: value})] of the Python tests,
-    as fmpy reads such a table: linear between rows, the later row where a time repeats (an
-    input event), 0 for an input the rows do not name."""
-    times = [r[0] for r in rows]
+def input_value(rows, times, name, t):
+    """The value of input `name` at t in the rows [(time, {name: value})] of the Python tests
+    (`times`: their times), as fmpy reads such a table: linear between rows, the later row
+    where a time repeats (an input event), 0 for an input the rows do not name (as the tests'
+    input tables have it; every scenario's input.csv names every input)."""
     i = bisect.bisect_right(times, t) - 1
     if i < 0:
         i = 0
@@ -231,11 +231,11 @@ class Case:
         inputs = [v for v in fmu.md.modelVariables if v.causality == "input"]
         assert all(v.type == "Real" for v in inputs)
         lines = []
-        steps = int(round(self.stop / self.step))
-        for k in range(steps):
-            t = k * self.step
+        times = [r[0] for r in self.rows]
+        for k in range(int(round(self.stop / self.step))):
             for v in inputs:
-                lines.append(f"{k} {v.valueReference} {float(input_value(self.rows, v.name, t)).hex()}")
+                value = float(input_value(self.rows, times, v.name, k * self.step))
+                lines.append(f"{k} {v.valueReference} {value.hex()}")
         (folder / f"{self.fmu}.inputs").write_text("\n".join(lines) + "\n")
         args += ["--inputs", f"{self.fmu}.inputs"]
         for v in fmu.outputs():
