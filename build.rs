@@ -15,7 +15,6 @@
 
 fn main() {
     println!("cargo:rerun-if-changed=src/fmi/exports.map");
-    println!("cargo:rerun-if-env-changed=RUSTC_LINKER");
     let zig = std::env::var("RUSTC_LINKER").is_ok_and(|linker| linker.contains("zigcc"));
     match std::env::var("CARGO_CFG_TARGET_OS").as_deref() {
         Ok("linux") if zig => {

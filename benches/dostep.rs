@@ -579,11 +579,18 @@ fn timer_overhead() -> f64 {
 
 fn main() {
     // `cargo bench` passes `--bench`; the only option of ours is `--compare LIB`.
-    let args: Vec<String> = std::env::args().collect();
-    let compare = args
-        .iter()
-        .position(|a| a == "--compare")
-        .map(|i| PathBuf::from(args.get(i + 1).expect("--compare needs a library path")));
+    let mut compare = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--bench" => {}
+            "--compare" if compare.is_none() => {
+                let lib = args.next().expect("--compare needs a library path");
+                compare = Some(PathBuf::from(lib));
+            }
+            other => panic!("unknown or repeated argument {other} (the bench takes --compare LIB)"),
+        }
+    }
     log::set_logger(&LOGGER).expect("the only logger");
     log::set_max_level(log::LevelFilter::Warn);
 

@@ -89,7 +89,7 @@ one worker with 2 threads took 1.0 s for 400 runs, two single-threaded workers 0
 
 The FMU file and this script need not be on the worker machines. --timeout (default 10 s)
 bounds the wait for the scheduler and for its first worker. The shared library inside the FMU
-must match the workers' platform (this project builds linux64).
+must match the workers' platform (the FMUs hold linux64 and win64).
 """
 
 import argparse

@@ -303,9 +303,9 @@ impl<const N: usize> Dopri5<N> {
 }
 
 /// `x^y` for `x >= 0` as `exp(y ln x)`, for the step-size controller: the same bits on every
-/// platform (libm, see `.clippy.toml`) at about the cost of glibc's `pow` (22 against 49 ns for
-/// `libm::pow`, measured on the development machine; three calls per attempted step). A
-/// heuristic's factor does not need `pow`'s last bit.
+/// platform (libm, see `.clippy.toml`) at close to the cost of glibc's `pow` (22 ns against
+/// 18.5 ns, and 49 ns for `libm::pow`, measured in a loop on the development machine; three
+/// calls per attempted step). A heuristic's factor does not need `pow`'s last bit.
 fn power(x: f64, y: f64) -> f64 {
     libm::exp(y * libm::log(x))
 }

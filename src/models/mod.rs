@@ -5,6 +5,10 @@ pub mod dog;
 pub mod friction_clutch;
 #[cfg(any(test, feature = "panic-test"))]
 pub mod panicky;
+
+/// The message of the panic that a `panic-test` build provokes (`panicky.rs`): found in a
+/// library, it marks a test build, which the packer refuses.
+pub const PANIC_TEST_MESSAGE: &str = "provoked for the test";
 pub mod shared;
 
 use crate::fmi::logger::Logger;

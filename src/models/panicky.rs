@@ -9,6 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::PANIC_TEST_MESSAGE;
 use super::cone::{Cone, ConeVariables};
 use crate::instance::{Experiment, Model};
 use crate::integrator::StepReport;
@@ -37,7 +38,7 @@ impl Model for Panicky {
         self.0.retune(v)
     }
     fn do_step(&mut self, v: &ConeVariables, t_end: f64, r: &mut StepReport) -> Result<(), String> {
-        assert!(v.tau_B != TRIGGER, "provoked for the test");
+        assert!(v.tau_B != TRIGGER, "{PANIC_TEST_MESSAGE}");
         self.0.do_step(v, t_end, r)
     }
     fn time(&self) -> f64 {

@@ -166,6 +166,7 @@ int main(int argc, char **argv) {
         if (!f) usage("cannot open the --restore file");
         static fmi2Byte bytes[1 << 20];
         size_t n = fread(bytes, 1, sizeof bytes, f);
+        if (!feof(f)) usage("the --restore file is larger than 1 MiB");
         fclose(f);
         fmi2FMUstate state = NULL;
         CHECK(fmi2DeSerializeFMUstate(c, bytes, n, &state), "fmi2DeSerializeFMUstate");
@@ -175,6 +176,7 @@ int main(int argc, char **argv) {
     }
     long steps = (long)(stop / h + 0.5);
     size_t next_input = 0;
+    int saved = 0;
     while (next_input < n_inputs && inputs[next_input].k < k0) next_input++;
     for (long k = k0;; k++) {
         t = (double)k * h;
@@ -201,12 +203,14 @@ int main(int argc, char **argv) {
             CHECK(fmi2GetFMUstate(c, &state), "fmi2GetFMUstate");
             CHECK(fmi2SerializedFMUstateSize(c, state, &size), "fmi2SerializedFMUstateSize");
             fmi2Byte *bytes = malloc(size);
+            if (!bytes) usage("out of memory");
             CHECK(fmi2SerializeFMUstate(c, state, bytes, size), "fmi2SerializeFMUstate");
             FILE *f = fopen(save_file, "wb");
             if (!f || fwrite(bytes, 1, size, f) != size) usage("cannot write the --save file");
             fclose(f);
             free(bytes);
             CHECK(fmi2FreeFMUstate(c, &state), "fmi2FreeFMUstate");
+            saved = 1;
         }
         fmi2Status s = fmi2DoStep(c, t, h, fmi2True);
         if (s != fmi2OK) {
@@ -215,7 +219,9 @@ int main(int argc, char **argv) {
             printf("\n");
             if (s > fmi2Warning) {
                 fmi2Real x;
-                fmi2ValueReference vr = n_records ? records[0].vr : 0;
+                fmi2ValueReference vr = 0;
+                for (int i = n_records - 1; i >= 0; i--)
+                    if (records[i].type == 'R') vr = records[i].vr;
                 printf("status fmi2GetReal %d", fmi2GetReal(c, &vr, 1, &x));
                 print_real(t);
                 printf("\n");
@@ -224,6 +230,7 @@ int main(int argc, char **argv) {
             }
         }
     }
+    if (save_file && !saved) usage("--save T: T is not a communication point of the run");
     CHECK(fmi2Terminate(c), "fmi2Terminate");
     fmi2FreeInstance(c);
     free(inputs);

@@ -12,7 +12,9 @@ need, and the proof under emulation that the win64 DLL computes what the linux64
 - The panic boundary on the libraries as built for packing (zig's unwinder on linux64, SEH under
   wine on win64): `scripts/build --panic-test` builds them with a Cone that panics on demand.
 
-wine and mingw-w64 come from scripts/setup --test (scripts/test): missing, the tests fail.
+mingw-w64 and wine come from `scripts/setup win64 --test` (scripts/test runs it): missing, the
+tests fail. The wine prefix is kept in target/wineprefix (about 700 MB, made once).
+
 """
 
 import bisect
@@ -35,6 +37,7 @@ from test_dog_acceptance import BALANCE_RUNS as DOG_RUNS
 IMPORTER = ROOT / "tests" / "importer" / "run.c"
 PRNG_STAND_IN = ROOT / "tests" / "importer" / "bcryptprimitives.c"
 PANIC_TEST = ROOT / "target" / "panic-test"
+WINE_PREFIX = ROOT / "target" / "wineprefix"
 EXTENSION = {"linux64": "so", "win64": "dll"}
 
 # The DLLs a Windows 10 installation always has; the DLL may import from these only.
@@ -171,7 +174,7 @@ class Importer:
             # The loader looks for the DLL's imports in the importer's folder first.
             run([mingw, *flags, "-shared", "-o", str(folder / "bcryptprimitives.dll"),
                  str(PRNG_STAND_IN), "-ladvapi32"], check=True)
-            # A prefix of the test's own; no Mono or Gecko installers (nothing here needs them).
+            # The tests' own prefix; no Mono or Gecko installers (nothing here needs them).
             self.env = dict(os.environ, WINEPREFIX=str(prefix), WINEDEBUG="-all",
                             WINEDLLOVERRIDES="mscoree,mshtml=")
 
@@ -195,19 +198,19 @@ def importers(tmp_path_factory, headers):
     tool("wine")
     return {
         "linux64": Importer("linux64", folder / "linux64", headers),
-        "win64": Importer("win64", folder / "win64", headers, prefix=folder / "wineprefix"),
+        "win64": Importer("win64", folder / "win64", headers, prefix=WINE_PREFIX),
     }
 
 
 def input_value(rows, times, name, t):
     """The value of input `name` at t in the rows [(time, {name: value})] of the Python tests
-    (`times`: their times), as fmpy reads such a table: linear between rows, the later row
-    where a time repeats (an input event), 0 for an input the rows do not name (as the tests'
-    input tables have it; every scenario's input.csv names every input)."""
-    i = bisect.bisect_right(times, t) - 1
-    if i < 0:
-        i = 0
-    if times[i] == t or i == len(rows) - 1:
+    (`times`: their times, on the communication grid wherever a time repeats): linear between
+    rows, the later row where a time repeats (an input event), held before the first row and
+    after the last, 0 for an input the rows do not name (as the tests' input tables have it;
+    every scenario's input.csv names every input). The platforms get the same inputs; how
+    close they are to fmpy's reading of the table does not matter here."""
+    i = max(bisect.bisect_right(times, t) - 1, 0)
+    if times[i] >= t or i == len(rows) - 1:
         return rows[i][1].get(name, 0.0)
     (t0, a), (t1, b) = rows[i], rows[i + 1]
     return a.get(name, 0.0) + (b.get(name, 0.0) - a.get(name, 0.0)) * (t - t0) / (t1 - t0)
@@ -319,13 +322,17 @@ def test_a_state_saved_on_linux64_restores_on_win64(fmus, importers, name):
     k_save = int(round(case.stop / case.step)) // 2
     t_save = repr(k_save * case.step)
     linux, windows = importers["linux64"], importers["win64"]
+    for folder in (linux.folder, windows.folder):
+        (folder / "state.bin").unlink(missing_ok=True)
+    uninterrupted = run_case(linux, fmus, case)
     saved = run_case(linux, fmus, case, extra=["--save", t_save, "state.bin"])
+    assert saved == uninterrupted, "taking and serializing the state changes nothing"
     state = (linux.folder / "state.bin").read_bytes()
     assert state[:8] == b"CLUTCHST"
     (windows.folder / "state.bin").write_bytes(state)
     restored = run_case(windows, fmus, case, extra=["--restore", "state.bin", t_save])
     assert restored[0][0] == saved[k_save][0], "restored at the saved communication point"
-    assert restored == saved[k_save:]
+    assert restored == uninterrupted[k_save:]
     assert len({tuple(r[1:]) for r in restored}) > 1, "the continued run moves"
 
 

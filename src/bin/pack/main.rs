@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clutch_fmu::instance::Model;
+use clutch_fmu::models::PANIC_TEST_MESSAGE;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
 use zip::write::SimpleFileOptions;
@@ -68,9 +69,13 @@ fn run(args: Vec<String>) -> Result<(), String> {
     if libs.is_empty() {
         return Err("--lib PLATFORM=PATH is required (at least one platform)".into());
     }
-    let mut binaries = Vec::new();
+    let mut binaries: Vec<(&Platform, Vec<u8>)> = Vec::new();
     for (platform, path) in libs {
         let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        check_library(platform, &path, &bytes)?;
+        if binaries.iter().any(|(p, _)| p.name == platform.name) {
+            return Err(format!("--lib {}=...: given twice", platform.name));
+        }
         binaries.push((platform, bytes));
     }
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
@@ -95,6 +100,8 @@ struct Platform {
     name: &'static str,
     /// The file extension of its shared libraries.
     ext: &'static str,
+    /// The first bytes of such a library (ELF, PE).
+    magic: &'static [u8],
     /// Where the binary `scripts/build` makes for it loads (README "Platforms").
     runs_on: &'static str,
 }
@@ -103,11 +110,13 @@ const PLATFORMS: [Platform; 2] = [
     Platform {
         name: "linux64",
         ext: "so",
+        magic: b"\x7fELF",
         runs_on: "x86-64 Linux with glibc 2.17 or later",
     },
     Platform {
         name: "win64",
         ext: "dll",
+        magic: b"MZ",
         runs_on: "x64 Windows 10 or later",
     },
 ];
@@ -122,9 +131,37 @@ fn platform_library(arg: Option<String>) -> Result<(&'static Platform, PathBuf),
         .iter()
         .find(|p| p.name == platform)
         .ok_or_else(|| {
-            format!("--lib {arg}: unknown platform {platform} (known: linux64, win64)")
+            let names: Vec<&str> = PLATFORMS.iter().map(|p| p.name).collect();
+            format!(
+                "--lib {arg}: unknown platform {platform} (known: {})",
+                names.join(", ")
+            )
         })?;
     Ok((known, PathBuf::from(path)))
+}
+
+/// Refuses a library that is not one of `platform` (by its magic bytes) or that was built with
+/// the feature `panic-test` (it holds [`PANIC_TEST_MESSAGE`]; tests only, never packed).
+fn check_library(platform: &Platform, path: &Path, bytes: &[u8]) -> Result<(), String> {
+    if !bytes.starts_with(platform.magic) {
+        return Err(format!(
+            "--lib {}={}: not a {} library (it does not start with {:?})",
+            platform.name,
+            path.display(),
+            platform.name,
+            String::from_utf8_lossy(platform.magic)
+        ));
+    }
+    let marker = PANIC_TEST_MESSAGE.as_bytes();
+    if bytes.windows(marker.len()).any(|w| w == marker) {
+        return Err(format!(
+            "--lib {}={}: built with the feature panic-test, for tests only; build it with \
+             scripts/build",
+            platform.name,
+            path.display()
+        ));
+    }
+    Ok(())
 }
 
 /// Writes `<out>/<id>.fmu` with the library of each platform in `binaries` and says so.
