@@ -220,3 +220,22 @@ fn write_fmu(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     zip.finish().map_err(|e| e.to_string())?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_test_library_or_the_wrong_format_is_refused() {
+        let (linux, windows) = (&PLATFORMS[0], &PLATFORMS[1]);
+        let path = Path::new("lib");
+        let elf = b"\x7fELF rest of a library".to_vec();
+        assert_eq!(check_library(linux, path, &elf), Ok(()));
+        let err = check_library(windows, path, &elf).unwrap_err();
+        assert!(err.contains("not a win64 library"), "{err}");
+        let mut panicky = elf.clone();
+        panicky.extend_from_slice(PANIC_TEST_MESSAGE.as_bytes());
+        let err = check_library(linux, path, &panicky).unwrap_err();
+        assert!(err.contains("built with the feature panic-test"), "{err}");
+    }
+}
