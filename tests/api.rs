@@ -1609,9 +1609,11 @@ fn a_huge_finite_input_does_not_hang_do_step() {
         let status = fmu.do_step(0.0, 1e-3);
         let _ = tx.send(status);
     });
+    // A guard against a hang only: the step itself is bounded by counts, and takes
+    // milliseconds.
     let status = rx
-        .recv_timeout(std::time::Duration::from_secs(10))
-        .expect("fmi2DoStep returns within 10 s");
+        .recv_timeout(std::time::Duration::from_secs(600))
+        .expect("fmi2DoStep returns (not a hang)");
     // Either a result or an error with a message; never a hang.
     assert!(status == OK || status == ERROR, "{status}");
 }

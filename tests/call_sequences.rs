@@ -142,19 +142,23 @@ fn degenerate_inputs() {
 // call. The random runs still steer around huge steps and huge values: such a step is now
 // refused after a bounded amount of work, but that costs up to a few seconds each.
 
-/// Runs `hex` with `calls::run_strict` in a thread, failing if it panics or if it has not
-/// returned after `seconds` (the thread is left behind, spinning, until the process ends).
-fn reproduce(hex: &str, seconds: u64) {
+/// Runs `hex` with `calls::run_strict` in a thread and returns what it did; fails if an
+/// invariant breaks. What a finding's fix bounds is the work (integrator steps, exact pieces):
+/// each test asserts the outcome by counts. The watchdog only turns a real hang (a fix
+/// undone) into a failure instead of a stuck test run: 600 s, far beyond the seconds the
+/// bounded work takes in the debug profile even on a loaded machine.
+fn reproduce(hex: &str) -> calls::Stats {
+    const WATCHDOG: u64 = 600;
     let data = unhex(hex);
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         let result = catch_unwind(AssertUnwindSafe(|| calls::run_strict(&data)));
-        let _ = tx.send(result.is_ok());
+        let _ = tx.send(result.ok());
     });
-    match rx.recv_timeout(std::time::Duration::from_secs(seconds)) {
-        Ok(true) => {}
-        Ok(false) => panic!("an invariant is broken (the message is above)"),
-        Err(_) => panic!("the call sequence has not returned after {seconds} s"),
+    match rx.recv_timeout(std::time::Duration::from_secs(WATCHDOG)) {
+        Ok(Some(stats)) => stats,
+        Ok(None) => panic!("an invariant is broken (the message is above)"),
+        Err(_) => panic!("the call sequence has not returned after {WATCHDOG} s: a hang"),
     }
 }
 
@@ -178,12 +182,13 @@ fn reproduce(hex: &str, seconds: u64) {
 /// inputs).
 #[test]
 fn finding_huge_step_never_returns() {
-    reproduce(
+    let stats = reproduce(
         "00 04 02 00 04 04 00 01 00 01 \
          06 00 00 02 02 01  01 00 0000 01 0019 \
          08 00 07 06 00",
-        30,
     );
+    // Initialized, and the step refused with fmi2Error after its bounded work.
+    assert_eq!((stats.initialized, stats.steps, stats.refused_steps), (1, 0, 1));
 }
 
 /// FINDING 2, fixed (bounded work, as finding 1): an accepted, finite parameter value made one
@@ -199,12 +204,12 @@ fn finding_huge_step_never_returns() {
 fn finding_stiff_parameter_never_returns() {
     // The change: settable index 18 (c_visc), value not plausible 00, special 00, random
     // bits 0f, then 1e9 as little-endian IEEE bits.
-    reproduce(
+    let stats = reproduce(
         "00 04 02 00 04 04 00 01 00 01 \
          06 00 00 02 02 01  01 00 1200 00 00 0f 0000000065cdcd41 \
          08 00 07 14 00",
-        30,
     );
+    assert_eq!((stats.initialized, stats.steps, stats.refused_steps), (1, 0, 1));
 }
 
 /// FINDING 4, fixed (bounded work, as finding 1): with the Dog backlash model the cost of a step
@@ -224,14 +229,14 @@ fn finding_extreme_input_makes_a_step_crawl() {
     // (shift_linkage_model) item 2, settable 4 (F_S) small number 375; SetReal: instance 00,
     // one value 01 01, value reference of type Real 05 index 0 (tau_R), special 00 03
     // (1e300); a run of 3 steps of 0.05 s: 0f 00 02 00 and no input changes 01 01 01.
-    reproduce(
+    let stats = reproduce(
         "00 04 02 01 04 04 00 01 00 01 \
          06 00 00 02 02 01 03  01 0000 01 02  01 0600 01 01  00 0400 01 c05d \
          13 00 01 01 05 0000 00 03 \
          0f 00 02 00 01 01 01",
-        // The bounded work ends it: at most about a second in release, ten in debug.
-        60,
     );
+    // Two steps succeed at once, the bounded work ends the third with fmi2Error.
+    assert_eq!((stats.initialized, stats.steps, stats.refused_steps), (1, 2, 1));
 }
 
 /// FINDING 3, fixed (fmi2DeSerializeFMUstate checks the life-cycle state against the content):
@@ -247,15 +252,17 @@ fn finding_extreme_input_makes_a_step_crawl() {
 /// (a model exactly in InitializationMode's successors, never Fatal).
 #[test]
 fn finding_forged_state_makes_do_step_fatal() {
-    reproduce(
+    let stats = reproduce(
         "00 04 02 00 04 04 00 01 00 01 \
          1a 00 02 \
          1d 00 01 0000 01 02 01 \
          1e 00 01 00 03 00 01 02 01 02 \
          1b 00 01 0100 \
          08 00 07 14 00",
-        30,
     );
+    // The forged state is rejected, so the instance stays Instantiated and the step is
+    // refused as an illegal call.
+    assert_eq!((stats.deserialized, stats.steps, stats.refused_steps), (0, 0, 1));
 }
 
 /// The reproducers above do nothing harmful to `calls::run`, which steers around them.

@@ -1,8 +1,8 @@
 """The FMUs run by `fmi-sim` (rust-fmi's command-line simulator), compared with fmpy.
 
-scripts/test installs fmi-sim 0.7.0 into `.tools/` with `cargo install` where it installs (it
-builds Apache Arrow, about 5 minutes on two cores); where it does not, these tests are skipped
-and say so.
+scripts/test installs fmi-sim 0.7.0 into `.tools/` with `cargo install` (it builds Apache
+Arrow, about 5 minutes on two cores). Without it these tests fail, unless
+CLUTCH_SKIP_FMI_SIM=1 says to skip them on purpose.
 
 fmi-sim interpolates the inputs with its own arithmetic, so with ramps in the input the two
 results agree to rounding (1e-12 relative, far below any physical effect), not bit for bit.
@@ -11,6 +11,7 @@ starts at the jump time: the jump takes effect one step later than in fmpy. That
 master's choice, not the FMU's; the test pins it down so that a change on either side shows.
 """
 
+import os
 import subprocess
 
 import numpy as np
@@ -28,8 +29,11 @@ RTOL = 1e-12
 @pytest.fixture(scope="module")
 def fmi_sim():
     # Only the pinned build: another fmi-sim on PATH may apply inputs differently.
+    if os.environ.get("CLUTCH_SKIP_FMI_SIM") == "1":
+        pytest.skip("CLUTCH_SKIP_FMI_SIM=1")
     if not FMI_SIM.is_file():
-        pytest.skip("fmi-sim 0.7.0 is not installed in .tools/ (scripts/test installs it where it builds)")
+        pytest.fail("fmi-sim 0.7.0 is not installed in .tools/: scripts/test installs it "
+                    "(CLUTCH_SKIP_FMI_SIM=1 skips these tests on purpose)")
     return FMI_SIM
 
 

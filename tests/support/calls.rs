@@ -100,6 +100,8 @@ pub struct Stats {
     pub initialized: u64,
     /// Successful `fmi2DoStep` calls.
     pub steps: u64,
+    /// `fmi2DoStep` calls that returned `fmi2Error` (refused, with a message).
+    pub refused_steps: u64,
     /// Simulated time of the successful steps.
     pub simulated: f64,
     /// Successful `fmi2DeSerializeFMUstate` calls.
@@ -113,6 +115,7 @@ impl std::ops::AddAssign for Stats {
         self.instances += o.instances;
         self.initialized += o.initialized;
         self.steps += o.steps;
+        self.refused_steps += o.refused_steps;
         self.simulated += o.simulated;
         self.deserialized += o.deserialized;
     }
@@ -1098,6 +1101,7 @@ impl<'a> Interpreter<'a> {
         // SAFETY: a live instance or NULL.
         let s = unsafe { api::fmi2DoStep(c, t, h, no_prior) };
         if !succeeded(self.check("fmi2DoStep", s)) {
+            self.stats.refused_steps += u64::from(s == ERROR);
             return false;
         }
         let which = self.which(slot).expect("a successful step has an instance");
