@@ -361,25 +361,30 @@ def metric_columns(model_description, config):
     return ("status", "error") + lock + tuple(f"{o}_end" for o in config.outputs)
 
 
-def log_to_environment(environment, _instance, status, _category, message):
-    """FMU logger: appends (status, message) to the list that `environment` points to."""
-    if environment:
-        ctypes.cast(environment, ctypes.py_object).value.append((status, message.decode(errors="replace")))
-
-
 def process_logger():
-    """The one FMU logger callback of this process, shared by every Simulator in it.
+    """The one FMU logger of this process, shared by every Simulator in it: a module holding
+    the callback and the message lists of the live Simulators, by token.
 
     fmpy's native logger proxy keeps one Python logger per process, the last one registered:
     a logger of each Simulator would receive the messages of all of them (several worker
     threads, several sweeps on one worker), and would crash the process when called after its
     Simulator is gone. So the callback is made once per process and kept in sys.modules, which
     outlives the copies of this code that Dask unpickles for its tasks (setdefault is atomic,
-    two threads end up with the same one); it tells the runs apart by componentEnvironment.
+    two threads end up with the same one). It tells the runs apart by componentEnvironment,
+    which is a token (a plain number, never an address): a message whose token is no longer
+    in the table, after its Simulator closed, is dropped.
     """
     holder = types.ModuleType("_sweep_fmu_logger")
-    holder.callback = fmi2.fmi2CallbackLoggerTYPE(log_to_environment)
-    return sys.modules.setdefault(holder.__name__, holder).callback
+    holder.lists = {}  # token: the message list of a live Simulator
+    holder.tokens = itertools.count(1)  # next() is atomic in CPython
+
+    def log(environment, _instance, status, _category, message):
+        messages = holder.lists.get(environment or 0)
+        if messages is not None:
+            messages.append((status, message.decode(errors="replace")))
+
+    holder.callback = fmi2.fmi2CallbackLoggerTYPE(log)
+    return sys.modules.setdefault(holder.__name__, holder)
 
 
 class Simulator:
@@ -397,17 +402,20 @@ class Simulator:
             instanceName="sweep",
         )
         # The FMU's log messages of the current run: an error row reports the FMU's own words.
-        # The FMU hands componentEnvironment back with each message; it is this list's address
-        # (CPython's id), so the list is cleared between runs, never replaced.
+        # The FMU hands componentEnvironment back with each message: the token under which the
+        # process logger holds this list until close(); cleared between runs, never replaced.
         self.messages = []
+        self.logger = process_logger()
+        self.token = next(self.logger.tokens)
+        self.logger.lists[self.token] = self.messages
         # The ctypes objects are reached through their modules (fmi2.X, not `from ... import`):
         # cloudpickle ships this script's globals by value to the workers, and ctypes objects
         # cannot be pickled, while modules are pickled by reference.
         self.callbacks = fmi2.fmi2CallbackFunctions(
-            logger=process_logger(),
+            logger=self.logger.callback,
             allocateMemory=fmi2.fmi2CallbackAllocateMemoryTYPE(fmpy.calloc),
             freeMemory=fmi2.fmi2CallbackFreeMemoryTYPE(fmpy.free),
-            componentEnvironment=id(self.messages),
+            componentEnvironment=self.token,
         )
         # fmpy's native proxy formats the printf arguments of a message, which ctypes cannot
         # pass on to a Python callback.
@@ -416,12 +424,13 @@ class Simulator:
         self.lock_vrs = tuple(self.variables[n].valueReference for n in LOCK_OUTPUTS) if has_lock else None
 
     def close(self):
+        self.logger.lists.pop(self.token, None)
         self.fmu.freeLibrary()
 
     def run(self, values, config):
         """Simulates with the start values `values` ({name: value}) and returns its metrics:
         {column: value} for the columns of metric_columns (missing ones count as NaN)."""
-        self.messages.clear()  # the same list: the callbacks point to it
+        self.messages.clear()  # the same list: the process logger holds it
         fmu = self.fmu
         t = None  # None until initialized: then the time of the last communication point
         try:
