@@ -366,7 +366,8 @@ def plot_scenario(scenario, variables, r, table, events, png):
         if np.ptp(table[name]) == 0 and table[name][0] != 0:
             value, shown = variables.display(name, table[name][0])
             constant.append(f"{name} = {float(value):g} {shown}")
-    subtitle = f"{scenario['fmu']}.fmu" + (f", constant inputs: {', '.join(constant)}" if constant else "")
+    # Inputs that stay at one nonzero value are named here rather than plotted.
+    subtitle = f"{scenario['fmu']}.fmu" + (f"; held throughout: {', '.join(constant)}" if constant else "")
     fig.suptitle(f"{scenario['title']}\n{subtitle}", fontsize="medium")
     fig.savefig(png, dpi=100, metadata={"Software": None})
     plt.close(fig)

@@ -51,10 +51,12 @@ One row per simulation, in design order: `run` (0, 1, ...), the parameters (swep
                   w_B_end, w_F_end
 The lock times are NaN when the clutch does not lock before the stop time (they need the
 outputs `locked` and `w`, which Cone.fmu and Dog.fmu both have). Written as Parquet or CSV by
-the extension of --out (default out/sweep/results.parquet). Next to it, one PNG per plotted
-metric (--plot, default t_lock_interp and E_loss_end), e.g. out/sweep/results_E_loss_end.png,
-over the first two swept parameters: heat maps for a two-parameter grid, a line for a
-one-parameter grid, a scatter plot otherwise.
+the extension of --out (default out/sweep/<model>/results.parquet, a folder per FMU). Next to
+it, one PNG per plotted metric (--plot, default t_lock_interp and E_loss_end), e.g.
+out/sweep/Cone/results_E_loss_end.png, over the first two swept parameters: heat maps for a
+two-parameter grid, a line for a one-parameter grid, a scatter plot otherwise; the plots of an
+earlier sweep to the same table are removed first, so a folder never mixes two sweeps.
+Parameters and outputs with a display unit (rpm, deg, mm, degC) are plotted in it.
 
 Where it runs
 -------------
@@ -126,7 +128,7 @@ from tqdm import tqdm
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_FMU = ROOT / "fmu" / "Cone.fmu"
-DEFAULT_OUT = ROOT / "out" / "sweep" / "results.parquet"
+DEFAULT_OUT = ROOT / "out" / "sweep"  # <model>/results.parquet below it
 DEFAULT_PLOTS = ("t_lock_interp", "E_loss_end")
 
 # Names an expression may use besides the parameters.
@@ -689,20 +691,36 @@ def write_table(table, path):
         table.to_csv(path, index=False)
 
 
-def unit_label(variable):
-    """'[unit]' for an axis label ('[-]' for a dimensionless or unitless variable)."""
+def display(model_description, variable):
+    """(factor, offset, unit) that turn the variable's SI values into the display unit it
+    declares (rpm for speeds, deg for angles, mm, degC), as the table is in SI; (1, 0, unit)
+    without one."""
     unit = getattr(variable, "unit", None) or (variable.declaredType.unit if variable.declaredType else None)
+    shown = getattr(variable, "displayUnit", None)
+    for definition in model_description.unitDefinitions:
+        if definition.name == unit:
+            for d in definition.displayUnits:
+                if d.name == shown:
+                    return d.factor, d.offset, shown
+    return 1.0, 0.0, unit
+
+
+def unit_label(unit):
+    """'[unit]' for an axis label ('[-]' for a dimensionless or unitless variable)."""
     return f"[{unit}]" if unit and unit != "1" else "[-]"
 
 
 def metric_text(column, model_description, config):
-    """(axis label with unit, one-line description) of a metric column."""
+    """(axis label with unit, one-line description, factor, offset) of a metric column: its
+    values times factor plus offset are in the label's unit."""
     if column == "t_lock_interp":
-        return "lock time [s]", "slip zero crossing, extrapolated from the last two slipping samples"
+        return "lock time [s]", "slip zero crossing, extrapolated from the last two slipping samples", 1.0, 0.0
     if column == "t_lock_sample":
-        return "lock time [s]", "first communication point with locked = true"
+        return "lock time [s]", "first communication point with locked = true", 1.0, 0.0
     variable = next(v for v in model_description.modelVariables if v.name == column.removesuffix("_end"))
-    return f"{variable.name} at t = {config.stop_time:g} s {unit_label(variable)}", variable.description or ""
+    factor, offset, unit = display(model_description, variable)
+    label = f"{variable.name} at t = {config.stop_time:g} s {unit_label(unit)}"
+    return label, variable.description or "", factor, offset
 
 
 def plot_summary(table, swept, model_description, config, out_path, metrics):
@@ -720,17 +738,28 @@ def plot_summary(table, swept, model_description, config, out_path, metrics):
 
     variables = {v.name: v for v in model_description.modelVariables}
     x_name, y_name = (list(swept) + [None])[:2]
-    x = table[x_name].to_numpy(dtype=float)
-    y = None if y_name is None else table[y_name].to_numpy(dtype=float)
+
+    def shown(name):
+        """The swept parameter's values and axis label in its display unit."""
+        factor, offset, unit = display(model_description, variables[name])
+        return table[name].to_numpy(dtype=float) * factor + offset, f"{name} {unit_label(unit)}"
+
+    x, x_label = shown(x_name)
+    y, y_label = (None, None) if y_name is None else shown(y_name)
     error = (table["status"] == "error").to_numpy()
     # A heat map needs every (x, y) exactly once: a two-parameter grid.
     heat_map = y is not None and len(table) == len(set(x)) * len(set(y)) == len(set(zip(x, y)))
     never_locked = table["t_lock_sample"].isna().to_numpy() if "t_lock_sample" in table else None
+    # The plots of an earlier sweep to the same table would sit beside this one's.
+    out_path = Path(out_path)
+    for column in metric_columns(model_description, config):
+        out_path.with_name(f"{out_path.stem}_{column}.png").unlink(missing_ok=True)
     paths = []
     for metric in metrics:
-        label, description = metric_text(metric, model_description, config)
-        z = table[metric].to_numpy(dtype=float, na_value=np.nan)
+        label, description, factor, offset = metric_text(metric, model_description, config)
+        z = table[metric].to_numpy(dtype=float, na_value=np.nan) * factor + offset
         missing = np.isnan(z) & ~error
+        is_time = metric in LOCK_COLUMNS
         if metric in LOCK_COLUMNS and np.all(never_locked[missing]):
             missing_text = f"no lock before t = {config.stop_time:g} s"
         else:
@@ -738,11 +767,18 @@ def plot_summary(table, swept, model_description, config, out_path, metrics):
         fig, ax = plt.subplots(figsize=(7.5, 5.6), constrained_layout=True)
         if y is None:
             order = np.argsort(x)
-            ax.plot(x[order], z[order], marker="o", color="C0")
+            ax.plot(x[order], z[order], marker="o", color="C0", clip_on=False)  # a lock at 0 shows
             ax.set_ylabel(label)
-            # Runs without a value are marked along the bottom edge.
             y_range = ax.get_ylim()
-            y_marks = np.full(len(x), y_range[0])
+            if is_time:
+                # A time is never negative: the axis starts at 0 (a lock at once is on it),
+                # and a run that does not lock, later than any lock, is marked at the top.
+                top = y_range[1] if np.any(z > 0) else config.stop_time
+                y_range = (0.0, top)
+                y_marks = np.full(len(x), top)
+            else:
+                # Runs without a value are marked along the bottom edge.
+                y_marks = np.full(len(x), y_range[0])
         elif heat_map:
             xs, ys = np.unique(x), np.unique(y)
             image = np.full((len(ys), len(xs)), np.nan)
@@ -772,9 +808,9 @@ def plot_summary(table, swept, model_description, config, out_path, metrics):
             ax.set_ylim(y_range)  # the marks must not widen the range
         if handles:
             ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
-        ax.set_xlabel(f"{x_name} {unit_label(variables[x_name])}")
+        ax.set_xlabel(x_label)
         if y is not None:
-            ax.set_ylabel(f"{y_name} {unit_label(variables[y_name])}")
+            ax.set_ylabel(y_label)
         fig.suptitle(f"{model_description.modelName}: {label.rsplit(' [', 1)[0]}, {len(table)} simulations")
         ax.set_title(description, fontsize=9, color="0.3")
         path = Path(out_path).with_name(f"{Path(out_path).stem}_{metric}.png")
@@ -821,8 +857,8 @@ def parse_args(argv):
     add("--tolerance", type=float, metavar="TOL", help="integrator tolerance, default: the DefaultExperiment")
     add("--outputs", nargs="+", metavar="NAME", help="outputs recorded at the stop time (default: all)")
     add("--plot", nargs="+", metavar="COLUMN", help=f"metric columns to plot (default: {' '.join(DEFAULT_PLOTS)})")
-    add("--out", type=Path, metavar="FILE", default=DEFAULT_OUT,
-        help="the table, .parquet or .csv (default out/sweep/results.parquet)")
+    add("--out", type=Path, metavar="FILE", default=None,
+        help="the table, .parquet or .csv (default out/sweep/<model>/results.parquet)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="address of an existing Dask scheduler, e.g. tcp://host:8786")
@@ -871,13 +907,15 @@ def sweep(args):
     """The whole command: returns the exit status."""
     if not args.fmu.is_file():
         raise SweepError(f"{args.fmu} does not exist (scripts/build packs fmu/Cone.fmu and fmu/Dog.fmu)")
-    check_table_path(args.out)
+    if args.out is not None:
+        check_table_path(args.out)
     try:
         md = fmpy.read_model_description(str(args.fmu))
     except Exception as exc:  # noqa: BLE001 (fmpy raises plain exceptions for a bad file)
         raise SweepError(f"{args.fmu} is not a readable FMU: {exc}") from None
     if md.fmiVersion != "2.0" or md.coSimulation is None:
         raise SweepError(f"{args.fmu}: only FMI 2.0 co-simulation FMUs can be swept (this is FMI {md.fmiVersion})")
+    out = args.out or DEFAULT_OUT / md.coSimulation.modelIdentifier / "results.parquet"
     design, swept = build_design(md, args.fmu.name, args.grid, args.random, args.samples, args.seed, args.set)
     config = make_config(md, args)
     plottable = metric_columns(md, config)[2:]  # all but status and error
@@ -917,10 +955,10 @@ def sweep(args):
             serial_table = run_serial(args.fmu, design, config, progress)
             timings["serial"] = time.perf_counter() - start
 
-    write_table(table, args.out)
+    write_table(table, out)
     counts = table["status"].value_counts()
-    print(f"{counts.get('ok', 0)} ok, {counts.get('error', 0)} error; table: {args.out}")
-    for path in plot_summary(table, swept, md, config, args.out, plots):
+    print(f"{counts.get('ok', 0)} ok, {counts.get('error', 0)} error; table: {out}")
+    for path in plot_summary(table, swept, md, config, out, plots):
         print(f"plot: {path}")
     for label, seconds in timings.items():
         print(f"{label}: {len(design) / seconds:.1f} simulations/s ({len(design)} in {seconds:.2f} s)")

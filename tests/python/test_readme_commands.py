@@ -13,7 +13,9 @@ import re
 import shlex
 import subprocess
 import sys
+import zipfile
 
+import fmpy
 import numpy as np
 import pytest
 
@@ -117,6 +119,24 @@ CHECKS = {
     "out/dog_friction.csv": check_dog_friction,
     "out/dog_backlash.csv": check_dog_backlash,
 }
+
+
+@pytest.mark.parametrize("fmu", [CONE_FMU, DOG_FMU])
+def test_readme_and_documentation_list_every_enumeration_with_its_values(fmu):
+    """fmpy's command line takes enumerations as integers: README.md's table and the FMU's
+    documentation page give the value of every item, as the model description numbers them."""
+    readme = README.read_text()
+    with zipfile.ZipFile(fmu) as z:
+        page = z.read("documentation/index.html").decode()
+    md = fmpy.read_model_description(str(fmu))
+    enumerations = [v for v in md.modelVariables if v.type == "Enumeration"]
+    assert len(enumerations) >= 6
+    for v in enumerations:
+        values = ", ".join(f"{i} = {item.name}" for i, item in enumerate(v.declaredType.items, 1))
+        assert [int(item.value) for item in v.declaredType.items] == list(range(1, len(v.declaredType.items) + 1))
+        assert f"| {fmu.stem} | `{v.name}` | {values} |" in readme, v.name
+        row = re.search(rf"<tr><td><code>{v.name}</code></td>.*?</tr>", page)
+        assert row and f"<br>{values}</td>" in row.group(0), v.name
 
 
 def test_every_readme_command_has_a_check():

@@ -255,6 +255,16 @@ def test_cli_compare_serial_tables_plots(tmp_path, serial_table):
             assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
 
 
+def test_plots_use_the_display_units(dog_fmu_path):
+    """A sweep given in rpm is plotted in rpm (the table stays SI); no display unit: SI."""
+    md = fmpy.read_model_description(str(dog_fmu_path))
+    v = {x.name: x for x in md.modelVariables}
+    factor, offset, unit = sweep.display(md, v["w_H_start"])
+    assert (unit, offset) == ("rpm", 0.0) and factor == pytest.approx(30 / math.pi, rel=1e-12)
+    assert sweep.display(md, v["T"])[1:] == (-273.15, "degC")
+    assert sweep.display(md, v["J_R"]) == (1.0, 0.0, "kg.m2")
+
+
 def test_unknown_parameter_lists_the_fmu_parameters(cone_md):
     with pytest.raises(sweep.SweepError) as error:
         sweep.build_design(cone_md, "Cone.fmu", grid=["mu_kin=0.1:0.3:3"])

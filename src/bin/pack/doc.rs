@@ -6,7 +6,7 @@
 use std::fmt::Write;
 
 use clutch_fmu::model_description::Description;
-use clutch_fmu::variables::{Causality, Field, Kind, Shape, Slot, Variability};
+use clutch_fmu::variables::{Causality, EnumType, Field, Kind, Shape, Slot, Variability};
 
 /// Escapes text for HTML.
 pub fn esc(s: &str) -> String {
@@ -63,7 +63,9 @@ fn start_text<V: Default>(field: &Field<V>) -> String {
             }
         },
         Slot::Integer(values) => match field.meta.kind {
-            Kind::Enumeration(e) => e.item_name(values[0]).unwrap_or("?").to_owned(),
+            Kind::Enumeration(e) => {
+                format!("{} ({})", e.item_name(values[0]).unwrap_or("?"), values[0])
+            }
             _ => values[0].to_string(),
         },
         Slot::Boolean(values) => values[0].to_string(),
@@ -135,9 +137,23 @@ fn table<V: Default>(out: &mut String, fields: &[&Field<V>], with_start: bool) {
                 esc(&start_text(f))
             );
         }
-        let _ = writeln!(out, "<td>{}</td></tr>", esc(f.description.trim()));
+        let mut meaning = esc(f.description.trim());
+        if let Kind::Enumeration(e) = f.meta.kind {
+            // fmpy's command line and most tools' dialogs take the integer.
+            let _ = write!(meaning, "<br>{}", esc(&enumeration_values(e)));
+        }
+        let _ = writeln!(out, "<td>{meaning}</td></tr>");
     }
     out.push_str("</table>\n");
+}
+
+/// The values of an enumeration's items: `1 = Fixed, 2 = VelocityDependent, ...`.
+fn enumeration_values(e: &EnumType) -> String {
+    let items: Vec<String> = (1..)
+        .zip(e.items)
+        .map(|(value, (name, _))| format!("{value} = {name}"))
+        .collect();
+    items.join(", ")
 }
 
 /// The complete page.
