@@ -188,7 +188,10 @@ fn finding_huge_step_never_returns() {
          08 00 07 06 00",
     );
     // Initialized, and the step refused with fmi2Error after its bounded work.
-    assert_eq!((stats.initialized, stats.steps, stats.refused_steps), (1, 0, 1));
+    assert_eq!(
+        (stats.initialized, stats.steps, stats.refused_steps),
+        (1, 0, 1)
+    );
 }
 
 /// FINDING 2, fixed (bounded work, as finding 1): an accepted, finite parameter value made one
@@ -209,7 +212,10 @@ fn finding_stiff_parameter_never_returns() {
          06 00 00 02 02 01  01 00 1200 00 00 0f 0000000065cdcd41 \
          08 00 07 14 00",
     );
-    assert_eq!((stats.initialized, stats.steps, stats.refused_steps), (1, 0, 1));
+    assert_eq!(
+        (stats.initialized, stats.steps, stats.refused_steps),
+        (1, 0, 1)
+    );
 }
 
 /// FINDING 4, fixed (bounded work, as finding 1): with the Dog backlash model the cost of a step
@@ -236,7 +242,10 @@ fn finding_extreme_input_makes_a_step_crawl() {
          0f 00 02 00 01 01 01",
     );
     // Two steps succeed at once, the bounded work ends the third with fmi2Error.
-    assert_eq!((stats.initialized, stats.steps, stats.refused_steps), (1, 2, 1));
+    assert_eq!(
+        (stats.initialized, stats.steps, stats.refused_steps),
+        (1, 2, 1)
+    );
 }
 
 /// FINDING 3, fixed (fmi2DeSerializeFMUstate checks the life-cycle state against the content):
@@ -262,7 +271,10 @@ fn finding_forged_state_makes_do_step_fatal() {
     );
     // The forged state is rejected, so the instance stays Instantiated and the step is
     // refused as an illegal call.
-    assert_eq!((stats.deserialized, stats.steps, stats.refused_steps), (0, 0, 1));
+    assert_eq!(
+        (stats.deserialized, stats.steps, stats.refused_steps),
+        (0, 0, 1)
+    );
 }
 
 /// The reproducers above do nothing harmful to `calls::run`, which steers around them.

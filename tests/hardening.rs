@@ -2110,6 +2110,16 @@ fn a_step_that_would_never_end_fails_with_a_message() {
         assert_eq!(inst.step(0.0, h), ERROR, "{name}");
         println!("{name}: refused after {:.2?}", started.elapsed());
         assert_error_logged(&name, "fmi2DoStep", needle);
+        if h == 1e300 {
+            // The step's length or end time in exponent form, not as a 301-digit number.
+            assert_error_logged(&name, "fmi2DoStep", "1e300");
+            let texts = inst.texts();
+            let zeros = "0".repeat(20);
+            assert!(
+                !texts.iter().any(|t| t.contains(&zeros)),
+                "{name}: a message has a run of 20 zeros: {texts:#?}"
+            );
+        }
         // Its values stay readable.
         let outputs = m.outputs(BaseType::Real);
         assert_eq!(inst.get_reals(&outputs).0, OK);

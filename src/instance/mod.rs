@@ -16,7 +16,7 @@ use fmi_sys::fmi2;
 use crate::fmi::logger::{Category, Logger};
 use crate::integrator::StepReport;
 use crate::model_description::Description;
-use crate::variables::{BaseType, Causality, Slot, Value, Variability};
+use crate::variables::{BaseType, Causality, Num, Slot, Value, Variability};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
 
@@ -275,7 +275,7 @@ impl<M: Model> Instance<M> {
                 self.log.warning(&format!(
                     "{}: at t = {}: {}; chose mode {} for the rest of the step",
                     f.name(),
-                    guard.t,
+                    Num(guard.t),
                     guard.reason,
                     guard.mode
                 ));
@@ -314,7 +314,8 @@ impl<M: Model> Instance<M> {
     fn check_inputs(&self) -> Result<(), String> {
         match self.non_finite(Causality::Input) {
             Some((name, v)) => Err(format!(
-                "input {name} is {v}; inputs must be finite numbers"
+                "input {name} is {v}; inputs must be finite numbers",
+                v = Num(v)
             )),
             None => Ok(()),
         }
@@ -328,7 +329,8 @@ impl<M: Model> Instance<M> {
             Some((name, v)) => Err(format!(
                 "output {name} became {v}: the inputs or parameters are beyond what the model \
                  can compute in floating point (for example a torque near 1e308 or an inertia \
-                 near 0); use fmi2Reset or fmi2SetFMUstate to go on"
+                 near 0); use fmi2Reset or fmi2SetFMUstate to go on",
+                v = Num(v)
             )),
             None => Ok(()),
         }
@@ -389,21 +391,37 @@ impl<M: Model> Component for Instance<M> {
     ) -> Outcome {
         let f = Function::SetupExperiment;
         if !start.is_finite() {
-            return Err(self.fail(f, &format!("startTime = {start} must be a finite number")));
+            return Err(self.fail(
+                f,
+                &format!(
+                    "startTime = {start} must be a finite number",
+                    start = Num(start)
+                ),
+            ));
         }
         if let Some(stop) = stop
             && (!stop.is_finite() || stop < start)
         {
             return Err(self.fail(
                 f,
-                &format!("stopTime = {stop} must be finite and not before startTime = {start}"),
+                &format!(
+                    "stopTime = {stop} must be finite and not before startTime = {start}",
+                    stop = Num(stop),
+                    start = Num(start)
+                ),
             ));
         }
         let mut status = Status::Ok;
         let tolerance = match tolerance {
             None => DEFAULT_TOLERANCE,
             Some(tol) if !(tol.is_finite() && tol > 0.0) => {
-                return Err(self.fail(f, &format!("tolerance = {tol} must be a positive number")));
+                return Err(self.fail(
+                    f,
+                    &format!(
+                        "tolerance = {tol} must be a positive number",
+                        tol = Num(tol)
+                    ),
+                ));
             }
             Some(tol) => {
                 let (lo, hi) = TOLERANCE_RANGE;
@@ -446,7 +464,7 @@ impl<M: Model> Component for Instance<M> {
         self.model = Some(model);
         self.state = State::StepComplete;
         self.info(f, || {
-            format!("initialized at t = {}", self.last_successful_time)
+            format!("initialized at t = {}", Num(self.last_successful_time))
         });
         Ok(self.chatter_status(f))
     }
@@ -533,12 +551,17 @@ impl<M: Model> Component for Instance<M> {
                 f,
                 &format!(
                     "currentCommunicationPoint = {t} is not the FMU's time {now}; steps must \
-                     continue from the last communication point"
+                     continue from the last communication point",
+                    t = Num(t),
+                    now = Num(now)
                 ),
             ));
         }
         if !(h.is_finite() && h > 0.0) {
-            return Err(self.fail(f, &format!("communicationStepSize = {h} must be positive")));
+            return Err(self.fail(
+                f,
+                &format!("communicationStepSize = {h} must be positive", h = Num(h)),
+            ));
         }
         let t_end = t + h;
         if let Some(stop) = self.experiment.stop_time
@@ -549,7 +572,9 @@ impl<M: Model> Component for Instance<M> {
                 f,
                 &format!(
                     "the step to t = {t_end} goes past stopTime = {stop} set in \
-                     fmi2SetupExperiment"
+                     fmi2SetupExperiment",
+                    t_end = Num(t_end),
+                    stop = Num(stop)
                 ),
             ));
         }
@@ -566,11 +591,17 @@ impl<M: Model> Component for Instance<M> {
         self.log_events();
         // The state reached is not a result: the step fails, and the instance stays at t.
         if let Err(m) = self.check_outputs() {
-            return Err(self.fail_into_error(f, &format!("the step to t = {t_end}: {m}")));
+            return Err(self.fail_into_error(
+                f,
+                &format!("the step to t = {t_end}: {m}", t_end = Num(t_end)),
+            ));
         }
         self.last_successful_time = t_end;
         self.info(f, || {
-            format!("t = {t_end}: {accepted} accepted, {rejected} rejected integrator steps so far")
+            format!(
+                "t = {t_end}: {accepted} accepted, {rejected} rejected integrator steps so far",
+                t_end = Num(t_end)
+            )
         });
         Ok(self.chatter_status(f))
     }

@@ -5,6 +5,7 @@
 //! eq. 6.12 and the `CONTD5` construction), and section IV.2 (PI control, `beta = 0.04`).
 
 use super::StepError;
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 use serde_with::serde_as;
 
@@ -220,7 +221,8 @@ impl<const N: usize> Dopri5<N> {
             let h_try = if last { span } else { h };
             if !(h_try > 0.0 && t + h_try > t) {
                 return Err(StepError::new(format!(
-                    "integrator: step size {h_try:e} at t = {t} makes no progress"
+                    "integrator: step size {h_try:e} at t = {t} makes no progress",
+                    t = Num(t)
                 )));
             }
             let (x_new, k7, err, stages) = self.attempt(sys, t, x, h_try);
@@ -249,12 +251,14 @@ impl<const N: usize> Dopri5<N> {
             if !h.is_finite() || h < h_min {
                 return Err(StepError::new(format!(
                     "integrator: step size {h:e} at t = {t} fell below the minimum {h_min:e} \
-                     (error estimate {err:e}); the model is too stiff or not smooth here"
+                     (error estimate {err:e}); the model is too stiff or not smooth here",
+                    t = Num(t)
                 )));
             }
         }
         Err(StepError::new(format!(
-            "integrator: more than {MAX_ATTEMPTS} step attempts at t = {t}"
+            "integrator: more than {MAX_ATTEMPTS} step attempts at t = {t}",
+            t = Num(t)
         )))
     }
 

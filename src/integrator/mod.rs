@@ -16,6 +16,7 @@
 //! that an FMU state is a copy. [`dopri5::Dopri5`] with [`advance`] is that, in a few hundred
 //! lines.
 
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 use serde_with::serde_as;
 
@@ -201,7 +202,9 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
                 "integrator: {MAX_STEPS_PER_ADVANCE} steps did not reach t = {t_end} (now at \
                  t = {t}): the communication step is too long for the motion, or a parameter \
                  makes the model too stiff (a time constant far below the step); use shorter \
-                 communication steps or check the parameters"
+                 communication steps or check the parameters",
+                t_end = Num(t_end),
+                t = Num(*t)
             )));
         }
         let step = solver.step_towards(sys, *t, x, t_end)?;

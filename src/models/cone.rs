@@ -20,8 +20,8 @@ use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
 use crate::physics::table::{Axis, Extrapolation, Table1, Table2};
 use crate::physics::thermal::ThermalMass;
-use crate::variables::Meta;
 use crate::variables::units::*;
+use crate::variables::{Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::friction_clutch::{self, FrictionClutch};
@@ -213,7 +213,8 @@ impl Coefficients {
             let w0 = axis.breakpoints()[0];
             if w0 < 0.0 {
                 return Err(format!(
-                    "w_vector[1] ({w0}) must be greater than or equal to 0 (the table is over |w|)"
+                    "w_vector[1] ({w0}) must be greater than or equal to 0 (the table is over |w|)",
+                    w0 = Num(w0)
                 ));
             }
             Ok(axis)
@@ -275,13 +276,18 @@ impl Coefficients {
                     for (j, &mu) in row[..nc].iter().enumerate() {
                         let name = format!("mu_kinetic_matrix[{},{}]", i + 1, j + 1);
                         if mu <= 0.0 {
-                            return Err(format!("{name} ({mu}) must be greater than 0"));
+                            return Err(format!(
+                                "{name} ({mu}) must be greater than 0",
+                                mu = Num(mu)
+                            ));
                         }
                         if mu >= mu_s_i {
                             return Err(format!(
                                 "{name} ({mu}) must be less than mu_static_T_vector[{}] ({mu_s_i}) \
                                  (kinetic below static in each temperature row)",
-                                i + 1
+                                i + 1,
+                                mu = Num(mu),
+                                mu_s_i = Num(mu_s_i)
                             ));
                         }
                     }
@@ -385,7 +391,7 @@ impl ShiftLinkage {
                 return Err(format!(
                     "delta_p_start ({}) must not lie behind the back hard stop at 0 when \
                      enable_hard_stop is true (linkage_travel_direction = {})",
-                    v.delta_p_start,
+                    Num(v.delta_p_start),
                     if dir > 0.0 { "Positive" } else { "Negative" }
                 ));
             }
@@ -440,7 +446,8 @@ impl Params {
         if alpha > std::f64::consts::FRAC_PI_2 {
             return Err(format!(
                 "alpha ({alpha} rad = {} deg) must be at most 90 deg",
-                alpha / DEG
+                Num(alpha / DEG),
+                alpha = Num(alpha)
             ));
         }
         let thermal = if model >= 2 {
@@ -697,7 +704,8 @@ impl FrictionClutch<NX> for Clutch {
                 to: pressed_name(pressed),
             }));
         }
-        let table_error = |e: String| integrator::StepError::new(format!("at t = {t}: {e}"));
+        let table_error =
+            |e: String| integrator::StepError::new(format!("at t = {t}: {e}", t = Num(t)));
         if let Some((axis, extrapolation)) = self.p.coefficients.temperature_axis() {
             let seg = axis
                 .segment(x[TEMP], extrapolation, "T")
@@ -848,7 +856,8 @@ impl Model for Cone {
         if locked && v.w_B_start != v.w_F_start {
             return Err(format!(
                 "initial_state = Locked requires w_B_start ({}) to equal w_F_start ({})",
-                v.w_B_start, v.w_F_start
+                Num(v.w_B_start),
+                Num(v.w_F_start)
             ));
         }
         let x_e0 = p.linkage.map_or(0.0, |l| l.dir * v.delta_p_start);

@@ -3,7 +3,7 @@
 
 use crate::integrator::{Hybrid, Simulation, StepReport};
 use crate::physics::table::{Extrapolation, Interpolation};
-use crate::variables::EnumType;
+use crate::variables::{EnumType, Num};
 
 pub static SHIFT_LINKAGE_MODEL: EnumType = EnumType {
     name: "ShiftLinkageModel",
@@ -114,7 +114,7 @@ pub fn finite(name: &str, v: f64) -> Result<f64, String> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("{name} ({v}) must be a finite number"))
+        Err(format!("{name} ({v}) must be a finite number", v = Num(v)))
     }
 }
 
@@ -122,7 +122,7 @@ pub fn positive(name: &str, v: f64) -> Result<f64, String> {
     if finite(name, v)? > 0.0 {
         Ok(v)
     } else {
-        Err(format!("{name} ({v}) must be greater than 0"))
+        Err(format!("{name} ({v}) must be greater than 0", v = Num(v)))
     }
 }
 
@@ -130,7 +130,10 @@ pub fn non_negative(name: &str, v: f64) -> Result<f64, String> {
     if finite(name, v)? >= 0.0 {
         Ok(v)
     } else {
-        Err(format!("{name} ({v}) must be greater than or equal to 0"))
+        Err(format!(
+            "{name} ({v}) must be greater than or equal to 0",
+            v = Num(v)
+        ))
     }
 }
 
@@ -140,7 +143,9 @@ pub fn greater(a_name: &str, a: f64, b_name: &str, b: f64) -> Result<(), String>
         Ok(())
     } else {
         Err(format!(
-            "{a_name} ({a}) must be greater than {b_name} ({b})"
+            "{a_name} ({a}) must be greater than {b_name} ({b})",
+            a = Num(a),
+            b = Num(b)
         ))
     }
 }
@@ -149,7 +154,11 @@ pub fn greater(a_name: &str, a: f64, b_name: &str, b: f64) -> Result<(), String>
 pub fn each_positive(name: &str, values: &[f64]) -> Result<(), String> {
     for (i, &v) in values.iter().enumerate() {
         if v.is_nan() || v <= 0.0 {
-            return Err(format!("{name}[{}] ({v}) must be greater than 0", i + 1));
+            return Err(format!(
+                "{name}[{}] ({v}) must be greater than 0",
+                i + 1,
+                v = Num(v)
+            ));
         }
     }
     Ok(())

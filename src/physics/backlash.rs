@@ -24,6 +24,7 @@
 
 use crate::integrator::Indicators;
 use crate::integrator::events::{first_crossing, time_tolerance};
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 /// Contact regime of the relative motion.
@@ -259,7 +260,9 @@ impl Backlash {
                 return Err(format!(
                     "the tooth contact needed more than {MAX_PIECES} pieces of exact motion \
                      within one step ({elapsed} s of {dt} s done): the communication step is \
-                     far too long for the contact oscillation; use shorter steps"
+                     far too long for the contact oscillation; use shorter steps",
+                    elapsed = Num(elapsed),
+                    dt = Num(dt)
                 ));
             }
             let left = dt - elapsed;

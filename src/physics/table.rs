@@ -24,6 +24,7 @@
 //! is frozen. The caller finds the region with [`Axis::segment`], watches [`Axis::edges`] as
 //! event indicators, and looks the region up again at each located crossing.
 
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 /// Largest number of breakpoints on an axis (the fixed size of the stored arrays).
@@ -143,7 +144,11 @@ impl Axis {
         let mut stored = [0.0; CAPACITY];
         for (i, (dst, &v)) in stored.iter_mut().zip(x).take(len).enumerate() {
             if !v.is_finite() {
-                return Err(format!("{name}[{}] ({v}) must be a finite number", i + 1));
+                return Err(format!(
+                    "{name}[{}] ({v}) must be a finite number",
+                    i + 1,
+                    v = Num(v)
+                ));
             }
             // `i - 1` exists for all but the first; both values are finite here, so `<=` is
             // the exact negation of "greater than".
@@ -153,7 +158,9 @@ impl Axis {
                 return Err(format!(
                     "{name}[{}] ({v}) must be greater than {name}[{i}] ({prev}) (breakpoints \
                      strictly increasing)",
-                    i + 1
+                    i + 1,
+                    v = Num(v),
+                    prev = Num(prev)
                 ));
             }
             *dst = v;
@@ -197,7 +204,10 @@ impl Axis {
             return Err(format!(
                 "{what} ({arg}) is outside the range [{first}, {last}] of {} (extrapolation_method = \
                  Error)",
-                self.name.0
+                self.name.0,
+                arg = Num(arg),
+                first = Num(first),
+                last = Num(last)
             ));
         }
         Ok(region(x, arg))
@@ -430,7 +440,8 @@ impl Table1 {
             if !v.is_finite() {
                 return Err(format!(
                     "{values_name}[{}] ({v}) must be a finite number",
-                    j + 1
+                    j + 1,
+                    v = Num(v)
                 ));
             }
             *dst = v;
@@ -526,7 +537,8 @@ impl Table2 {
                     return Err(format!(
                         "{values_name}[{},{}] ({s}) must be a finite number",
                         i + 1,
-                        j + 1
+                        j + 1,
+                        s = Num(s)
                     ));
                 }
                 *v = s;

@@ -12,10 +12,12 @@
 //! the structured naming convention, `name[1]` .. `name[10]`, and a `[[f64; 10]; 10]` field
 //! becomes `name[i,j]` in row-major order (FMI 2.0 section 2.2.9).
 
+pub mod number;
 pub mod units;
 
 use std::collections::HashMap;
 
+pub use number::Num;
 pub use units::{DisplayUnit, Quantity, Unit};
 
 /// `causality` of a variable (FMI 2.0 section 2.2.7).

@@ -38,7 +38,9 @@ def test_the_documentation_command_runs_the_scenario(name, tmp_path):
     assert html.escape(scenario["title"], quote=False) in page
 
     # The command of this scenario: the <pre> that names its input file.
-    commands = [html.unescape(c) for c in re.findall(r"<pre>(fmpy simulate .*?)</pre>", page)]
+    # It is wrapped into lines joined by " \\" (a shell's line continuation).
+    commands = [html.unescape(c).replace("\\\n", " ")
+                for c in re.findall(r"<pre>(fmpy simulate .*?)</pre>", page, re.S)]
     mine = [c for c in commands if f"--input-file {name}.csv" in c]
     assert len(mine) == 1, commands
     shutil.copy(fmu, tmp_path / fmu.name)

@@ -98,10 +98,10 @@ fn velocity_table_run() -> Result<(&'static str, String), String> {
     let mu = |v: &ConeVariables| v.mu_static * v.tau_K / v.tau_S;
     let panels = [
         Panel {
-            y_label: "slip |w| [rad/s]",
+            y_label: "slip |w| [rpm]",
             series: vec![
-                ("Linear", series(&linear, |v| v.w.abs())),
-                ("Smooth", series(&smooth, |v| v.w.abs())),
+                ("Linear", series(&linear, |v| v.w.abs() * RPM)),
+                ("Smooth", series(&smooth, |v| v.w.abs() * RPM)),
             ],
         },
         Panel {
@@ -121,8 +121,8 @@ fn velocity_table_run() -> Result<(&'static str, String), String> {
     ];
     Ok((
         "VelocityDependent friction with the default table (mu_K 0.3, 0.22, 0.19 at |w| = 0, \
-         100, 1000 rad/s; drive side at 2500 rpm). Linear interpolation has a kink at the \
-         100 rad/s breakpoint, located as an event; Smooth (makima) is continuously \
+         100, 1000 rad/s, which are 0, 955 and 9549 rpm; drive side at 2500 rpm). Linear \
+         interpolation has a kink at the 100 rad/s (955 rpm) breakpoint, located as an event; Smooth (makima) is continuously \
          differentiable, and on this coarse table it dips below 0.19 inside the long \
          100-1000 rad/s interval. mu_K rises as the slip falls, so the slip falls faster \
          towards the end.",
@@ -167,10 +167,10 @@ fn heating_run() -> Result<(&'static str, String), String> {
             ],
         },
         Panel {
-            y_label: "speed [rad/s]",
+            y_label: "speed [rpm]",
             series: vec![
-                ("w_B", series(&rows, |v| v.w_B)),
-                ("w_F", series(&rows, |v| v.w_F)),
+                ("w_B", series(&rows, |v| v.w_B * RPM)),
+                ("w_F", series(&rows, |v| v.w_F * RPM)),
             ],
         },
         Panel {

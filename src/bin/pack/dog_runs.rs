@@ -182,8 +182,8 @@ fn backlash_engagement() -> Result<(&'static str, String), String> {
             series: vec![("dphi", series(&rows, |v| v.dphi / deg))],
         },
         Panel {
-            y_label: "relative speed w [rad/s]",
-            series: vec![("w", series(&rows, |v| v.w))],
+            y_label: "relative speed w [rpm]",
+            series: vec![("w", series(&rows, |v| v.w * RPM))],
         },
         Panel {
             y_label: "torque on the hub [N.m]",
@@ -239,7 +239,12 @@ fn backlash_port_engagement() -> Result<(&'static str, String), String> {
         },
     ];
     Ok((
-        "Dynamic with backlash, conserving port: F_S = 100 N pushes the linkage onto the teeth          at 3 mm while they are on their tips, and the blocking stop holds it there (mode 1,          F_linkage = F_S). The torques turn the relative motion back; when dphi reaches the          gap at 0 deg the stop drops, the linkage crosses the overlap threshold, the teeth          latch (mode 2) and hit the negative flank (mode 3), while the linkage goes on to the          end stop at 13 mm.",
+        "Dynamic with backlash, conserving port: F_S = 100 N pushes the linkage onto the teeth \
+         at 3 mm while they are on their tips, and the blocking stop holds it there (mode 1, \
+         F_linkage = F_S). The torques turn the relative motion back; when dphi reaches the \
+         gap at 0 deg the stop drops, the linkage crosses the overlap threshold, the teeth \
+         latch (mode 2) and hit the negative flank (mode 3), while the linkage goes on to the \
+         end stop at 13 mm.",
         plot::panels("Backlash, conserving port: held until aligned", &panels)?,
     ))
 }
@@ -268,7 +273,7 @@ fn backlash_pull_out() -> Result<(&'static str, String), String> {
         Panel {
             y_label: "linkage X [mm]",
             series: vec![
-                ("X, 100 N.m on the teeth", series(&loaded, |v| v.X * 1e3)),
+                ("X, loaded", series(&loaded, |v| v.X * 1e3)),
                 ("X, no load", series(&free, |v| v.X * 1e3)),
             ],
         },
@@ -285,7 +290,11 @@ fn backlash_pull_out() -> Result<(&'static str, String), String> {
         },
     ];
     Ok((
-        "Dynamic with backlash, conserving port: engaged, the linkage pulled back with 150 N          from 10 ms. Without load it moves at 1.5 m/s and the teeth let go at the overlap          threshold (X = 6 mm) after 4.7 ms. With 200 N.m on the hub the teeth carry 100 N.m,          and their friction (0.05 x 100 N.m / 50 mm = 100 N) holds the linkage back: it moves          at 0.5 m/s and the teeth let go after 14 ms, dropping the torque to 0. The shafts then \
+        "Dynamic with backlash, conserving port: engaged, the linkage pulled back with 150 N \
+         from 10 ms. Without load it moves at 1.5 m/s and the teeth let go at the overlap \
+         threshold (X = 6 mm) after 4.7 ms. With 200 N.m on the hub the teeth carry 100 N.m, \
+         and their friction (0.05 x 100 N.m / 50 mm = 100 N) holds the linkage back: it moves \
+         at 0.5 m/s and the teeth let go after 14 ms, dropping the torque to 0. The shafts then \
          turn apart, and the teeth, out of line with the gap, push the linkage out of the \
          overlap band onto the blocking stop (the spike in F_linkage) on its way to the back \
          stop. F_linkage counts the tooth friction against engagement, negative here, and the \

@@ -38,6 +38,26 @@ fn read(path: &Path) -> Result<Vec<u8>, String> {
     std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// `words` (each kept whole) as sh lines of at most about 88 characters joined by ` \`, so that
+/// the page shows the whole command without a scroll bar and it still pastes into a shell.
+fn shell_lines(words: &[String]) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    for word in words {
+        match lines.last_mut() {
+            Some(line) if line.len() + 1 + word.len() <= 88 => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(if lines.is_empty() {
+                word.clone()
+            } else {
+                format!("    {word}")
+            }),
+        }
+    }
+    lines.join(" \\\n")
+}
+
 /// A word as a POSIX shell reads it back: quoted when it holds anything but a plain name.
 fn shell_word(s: &str) -> String {
     if !s.is_empty()
@@ -73,18 +93,20 @@ pub fn section(id: &str) -> Result<Section, String> {
         if s.fmu != id {
             continue;
         }
-        let mut command = format!("fmpy simulate {id}.fmu --input-file {name}.csv");
+        let mut words = vec![
+            format!("fmpy simulate {id}.fmu"),
+            format!("--input-file {name}.csv"),
+        ];
         if !s.start_values.is_empty() {
-            command.push_str(" --start-values");
+            words.push("--start-values".into());
             for (k, v) in &s.start_values {
-                let _ = write!(command, " {} {}", shell_word(k), shell_word(&v.to_string()));
+                words.push(format!("{} {}", shell_word(k), shell_word(&v.to_string())));
             }
         }
-        let _ = write!(
-            command,
-            " --stop-time {} --output-interval {} --output-file {name}_result.csv",
-            s.stop_time, s.output_interval
-        );
+        words.push(format!("--stop-time {}", s.stop_time));
+        words.push(format!("--output-interval {}", s.output_interval));
+        words.push(format!("--output-file {name}_result.csv"));
+        let command = shell_lines(&words);
         let _ = write!(
             html,
             "<h3>{title}</h3>\n<p>{desc}</p>\n<pre>{cmd}</pre>\n\

@@ -23,6 +23,7 @@ use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
 use crate::physics::table::{Axis, Table1};
 use crate::physics::thermal::ThermalMass;
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::port::{ConservingPort, teeth_name};
@@ -393,7 +394,7 @@ impl FrictionClutch<NX> for Clutch {
             let seg = table
                 .axis()
                 .segment(x[TEMP], table.extrapolation(), "T")
-                .map_err(|e| StepError::new(format!("at t = {t}: {e}")))?;
+                .map_err(|e| StepError::new(format!("at t = {t}: {e}", t = Num(t))))?;
             if seg != self.mode.seg_t {
                 self.mode.seg_t = seg;
                 return Ok(Some(Transition {

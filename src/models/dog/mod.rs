@@ -20,7 +20,7 @@ use crate::model_description::{DefaultExperiment, Description, ModelInfo};
 use crate::model_variables;
 use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
-use crate::variables::{EnumType, Meta};
+use crate::variables::{EnumType, Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::shared::{self, *};
@@ -232,7 +232,9 @@ fn start_speeds(v: &DogVariables, locked: bool) -> Result<(f64, f64), String> {
     );
     if locked && w_r != w_h {
         return Err(format!(
-            "initial_state = Locked requires w_R_start ({w_r}) to equal w_H_start ({w_h})"
+            "initial_state = Locked requires w_R_start ({w_r}) to equal w_H_start ({w_h})",
+            w_r = Num(w_r),
+            w_h = Num(w_h)
         ));
     }
     Ok((w_r, w_h))

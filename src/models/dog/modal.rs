@@ -27,6 +27,7 @@ use crate::integrator::{
 };
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, shafts, start_speeds};
@@ -82,7 +83,7 @@ impl Params {
             return Err(format!(
                 "delta_p_start ({}) must not lie behind the back hard stop at 0 when \
                  enable_hard_stop is true",
-                v.delta_p_start
+                Num(v.delta_p_start)
             ));
         }
         Ok(Params {

@@ -5,6 +5,7 @@
 //! engagement is not allowed. All stops use `k_hard_stop` and `c_hard_stop`.
 
 use crate::physics::linkage::{Linkage, Side, Stop, Touching};
+use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry};
@@ -42,7 +43,7 @@ impl ConservingPort {
                 return Err(format!(
                     "delta_p_start ({}) must not lie behind the back hard stop at 0 when \
                      enable_hard_stop is true",
-                    v.delta_p_start
+                    Num(v.delta_p_start)
                 ));
             }
             let back = stop(0.0, Side::Back);

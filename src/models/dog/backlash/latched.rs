@@ -21,6 +21,7 @@ use crate::integrator::events::first_crossing;
 use crate::integrator::{Indicators, MAX_EVENTS_PER_STEP, MAX_STEPS_PER_ADVANCE, Rhs, Transition};
 use crate::physics::backlash::{Backlash as Law, Motion, Regime};
 use crate::physics::linkage::{Friction, Linkage, Touching};
+use crate::variables::Num;
 
 use super::super::Geometry;
 use super::super::port::ConservingPort;
@@ -141,7 +142,8 @@ pub(super) fn follow(
         if link.solver.accepted >= budget {
             return Err(format!(
                 "the linkage integrator took {MAX_STEPS_PER_ADVANCE} steps over {h} s of \
-                 contact: the step is far too long, or a parameter makes the linkage too stiff"
+                 contact: the step is far too long, or a parameter makes the linkage too stiff",
+                h = Num(h)
             ));
         }
         let step = link

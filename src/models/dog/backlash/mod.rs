@@ -46,6 +46,7 @@ use crate::integrator::{ChatterGuard, Dopri5, Event, Indicators, StepReport, Tra
 use crate::physics::backlash::{Backlash as Law, Follower, MAX_PIECES, Motion, Regime, Relative};
 use crate::physics::linkage::{Friction, Linkage, Touching};
 use crate::physics::shafts::Shafts;
+use crate::variables::Num;
 
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
@@ -108,14 +109,19 @@ impl Params {
         let geometry = Geometry::new(v)?;
         let teeth = positive("teeth_count", v.teeth_count)?;
         if teeth.fract() != 0.0 {
-            return Err(format!("teeth_count ({teeth}) must be a whole number"));
+            return Err(format!(
+                "teeth_count ({teeth}) must be a whole number",
+                teeth = Num(teeth)
+            ));
         }
         let pitch = TAU / teeth;
         let backlash = positive("delta_phi_backlash", v.delta_phi_backlash)?;
         if backlash >= pitch {
             return Err(format!(
                 "delta_phi_backlash ({backlash}) must be less than the tooth pitch 2 pi / \
-                 teeth_count ({pitch})"
+                 teeth_count ({pitch})",
+                backlash = Num(backlash),
+                pitch = Num(pitch)
             ));
         }
         let j_eff = shafts.j_base * shafts.j_follower / (shafts.j_base + shafts.j_follower);
@@ -298,15 +304,17 @@ impl DynamicBacklash {
             return Err(format!(
                 "initial_state = Locked requires -delta_phi_backlash / 2 <= delta_phi_start <= \
                  delta_phi_backlash / 2 (delta_phi_start = {dphi}, delta_phi_backlash / 2 = {})",
-                p.law.b
+                Num(p.law.b),
+                dphi = Num(dphi)
             ));
         }
         if dphi.abs() > 0.5 * p.pitch {
             return Err(format!(
                 "delta_phi_start ({dphi}) must lie within half a tooth pitch, [-pi / teeth_count, \
                  pi / teeth_count] = [{}, {}]",
-                -PI / v.teeth_count,
-                PI / v.teeth_count
+                Num(-PI / v.teeth_count),
+                Num(PI / v.teeth_count),
+                dphi = Num(dphi)
             ));
         }
         let g = p.geometry;
@@ -595,7 +603,8 @@ impl DynamicBacklash {
                     "at t = {}: more than {MAX_PIECES} pieces of motion within one step to \
                      t = {t_end} (the teeth passing by, the linkage's contacts): the \
                      communication step is far too long; use shorter steps",
-                    self.t
+                    Num(self.t),
+                    t_end = Num(t_end)
                 ));
             }
             let left = t_end - self.t;
@@ -634,7 +643,7 @@ impl DynamicBacklash {
             .p
             .law
             .advance(&mut regime, &mut self.s.rel, a, left, &mut follow)
-            .map_err(|m| format!("at t = {}: {m}", self.t))?;
+            .map_err(|m| format!("at t = {}: {m}", Num(self.t)))?;
         let (e_tooth, stopped, error) = (follow.e_tooth, follow.stopped, follow.error);
         if let Some(after) = guard {
             report.chatter = Some(ChatterGuard {
@@ -836,7 +845,7 @@ impl Follower for &mut Follow<'_> {
                 followed.unlatched?
             }
             Err(message) => {
-                self.error = Some(format!("at t = {t0}: {message}"));
+                self.error = Some(format!("at t = {t0}: {message}", t0 = Num(t0)));
                 0.0
             }
         };
