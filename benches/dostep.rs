@@ -679,8 +679,8 @@ fn main() {
     }
     println!();
     println!(
-        "engagement: the single doStep containing the lock event, each step timed on its own \
-         (timer overhead about {:.0} ns included)",
+        "engagement, lock step: the single doStep containing the lock event, each step timed on \
+         its own (timer overhead about {:.0} ns included)",
         timer_overhead()
     );
     println!(

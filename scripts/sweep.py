@@ -97,6 +97,7 @@ must match the workers' platform (the FMUs hold linux64 and win64).
 import argparse
 import ast
 import contextlib
+import csv
 import ctypes
 import difflib
 import hashlib
@@ -376,7 +377,8 @@ def process_logger():
     which is a token (a plain number, never an address): a message whose token is no longer
     in the table, after its Simulator closed, is dropped.
     """
-    holder = types.ModuleType("_sweep_fmu_logger")
+    # Versioned: a long-lived worker may still hold an earlier sweep.py's module of another shape.
+    holder = types.ModuleType("_sweep_fmu_logger_v2")
     holder.lists = {}  # token: the message list of a live Simulator
     holder.tokens = itertools.count(1)  # next() is atomic in CPython
 
@@ -723,6 +725,25 @@ def metric_text(column, model_description, config):
     return label, variable.description or "", factor, offset
 
 
+def remove_plots(out_path, columns):
+    """Removes the plots next to the table `out_path` of an earlier sweep (of whatever FMU or
+    outputs: by the old table's columns) and of this one's `columns`, so that the folder never
+    shows one sweep's plots beside another's table."""
+    out_path = Path(out_path)
+    old = []
+    if out_path.is_file():
+        with contextlib.suppress(Exception):  # an unreadable old table has no plots to find
+            if out_path.suffix == ".parquet":
+                import pyarrow.parquet
+
+                old = pyarrow.parquet.read_schema(out_path).names
+            else:
+                with open(out_path, newline="", encoding="utf-8") as f:
+                    old = next(csv.reader(f))
+    for column in set(old) | set(columns):
+        out_path.with_name(f"{out_path.stem}_{column}.png").unlink(missing_ok=True)
+
+
 def plot_summary(table, swept, model_description, config, out_path, metrics):
     """One PNG per metric next to `out_path` (results.parquet -> results_<metric>.png) over
     the first two swept parameters: a heat map for a two-parameter grid, a scatter plot
@@ -750,10 +771,6 @@ def plot_summary(table, swept, model_description, config, out_path, metrics):
     # A heat map needs every (x, y) exactly once: a two-parameter grid.
     heat_map = y is not None and len(table) == len(set(x)) * len(set(y)) == len(set(zip(x, y)))
     never_locked = table["t_lock_sample"].isna().to_numpy() if "t_lock_sample" in table else None
-    # The plots of an earlier sweep to the same table would sit beside this one's.
-    out_path = Path(out_path)
-    for column in metric_columns(model_description, config):
-        out_path.with_name(f"{out_path.stem}_{column}.png").unlink(missing_ok=True)
     paths = []
     for metric in metrics:
         label, description, factor, offset = metric_text(metric, model_description, config)
@@ -955,6 +972,7 @@ def sweep(args):
             serial_table = run_serial(args.fmu, design, config, progress)
             timings["serial"] = time.perf_counter() - start
 
+    remove_plots(out, metric_columns(md, config))
     write_table(table, out)
     counts = table["status"].value_counts()
     print(f"{counts.get('ok', 0)} ok, {counts.get('error', 0)} error; table: {out}")

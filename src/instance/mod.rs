@@ -289,8 +289,10 @@ impl<M: Model> Instance<M> {
         if self.log.enabled(Category::Events) {
             for e in self.report.events() {
                 let text = format!(
-                    "t = {:.12}: {} -> {}",
-                    e.t, e.transition.from, e.transition.to
+                    "t = {}: {} -> {}",
+                    Num(e.t),
+                    e.transition.from,
+                    e.transition.to
                 );
                 self.log.log(Status::Ok, Category::Events, &text);
             }

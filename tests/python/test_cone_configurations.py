@@ -16,7 +16,7 @@ either side of it (an event within the end-of-step comparison of numerics.md is 
 start of the next step); discrete outputs are only compared away from such times.
 
 Event times come from the outputs where a closed form allows it, otherwise from the FMU's
-logEvents messages ("t = 0.642857142857: Locked -> Slipping-", 12 decimals).
+logEvents messages ("t = 0.6428571428571428: Locked -> Slipping-", the time in full).
 
 Tolerances
 ----------
@@ -440,7 +440,7 @@ def test_linkage_push_closed_form_both_directions(cone, H):
         assert np.all(r["engaged"][pressed]) and np.all(r["F_N"][pressed] > 90.0)
         # settled: no viscous force, N = F_S (K_STOP times the position tolerance: 3e-3 N)
         assert abs(r["F_N"][-1] - 100.0) < 3e-3 and abs(sign * r["X"][-1] - (GAP + 100.0 / K_STOP)) < X_TOL
-        # Contact time, located: free travel is exact and the log prints 12 decimals (5e-13 s).
+        # Contact time, located: free travel is exact and the log prints the time in full.
         contacts = [e[0] for e in logged_events(log) if e[2] == "cone pressed against the cup"]
         assert len(contacts) == 1 and abs(contacts[0] - t_c) < 1e-11, logged_events(log)
         # And from the outputs while the penetration rises: with x = pen k / f < 0.9,
@@ -626,7 +626,7 @@ def test_unlock_by_heating_and_relock_after_cooling(cone, relock_ref, H):
 
     events = [(te, a, b) for te, a, b in logged_events(log) if "Locked" in (a, b)]
     assert [(a, b) for _, a, b in events] == [("Locked", "Slipping-"), ("Slipping-", "Locked")], events
-    # Unlock: the locked phase is polynomial (T linear): exact, and the log prints 12 decimals.
+    # Unlock: the locked phase is polynomial (T linear): exact, and the log prints it in full.
     assert abs(events[0][0] - t_unlock) < 1e-11 and abs(t_unlock - 90 / 140) < 1e-9
     # Relock: the FMU's rtol 1e-6 on slip speeds of order 10 rad/s (1e-5 rad/s), divided by
     # |w'| at the relock (about 270 rad/s^2), is 4e-8 s; allow 1e-6 s.

@@ -7,7 +7,6 @@ same result as the README's command.
 import html
 import os
 import re
-import shlex
 import shutil
 import subprocess
 import sys
@@ -37,10 +36,9 @@ def test_the_documentation_command_runs_the_scenario(name, tmp_path):
     assert f"documentation/scenarios/{name}.csv" in members
     assert html.escape(scenario["title"], quote=False) in page
 
-    # The command of this scenario: the <pre> that names its input file.
-    # It is wrapped into lines joined by " \\" (a shell's line continuation).
-    commands = [html.unescape(c).replace("\\\n", " ")
-                for c in re.findall(r"<pre>(fmpy simulate .*?)</pre>", page, re.S)]
+    # The command of this scenario: the <pre> that names its input file, wrapped into lines
+    # joined by " \\"; run by sh as it stands, as a user pastes it.
+    commands = [html.unescape(c) for c in re.findall(r"<pre>(fmpy simulate .*?)</pre>", page, re.S)]
     mine = [c for c in commands if f"--input-file {name}.csv" in c]
     assert len(mine) == 1, commands
     shutil.copy(fmu, tmp_path / fmu.name)
@@ -48,7 +46,7 @@ def test_the_documentation_command_runs_the_scenario(name, tmp_path):
         (tmp_path / f"{name}.csv").write_bytes(z.read(f"documentation/scenarios/{name}.csv"))
     # The venv's fmpy first on PATH, as scenarios.run has it.
     env = dict(os.environ, PATH=os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]))
-    done = subprocess.run(shlex.split(mine[0]), cwd=tmp_path, capture_output=True, text=True,
+    done = subprocess.run(["sh", "-c", mine[0]], cwd=tmp_path, capture_output=True, text=True,
                           env=env, timeout=600)
     assert done.returncode == 0, done.stdout + done.stderr
     from_page = scenarios.read_result(tmp_path / f"{name}_result.csv")

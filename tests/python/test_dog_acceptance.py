@@ -20,7 +20,7 @@ the new state. A row within NEAR_EVENT of an event time may show either side of 
 outputs are only compared away from such times.
 
 Event times come from the outputs where a closed form allows it, and from the FMU's logEvents
-messages ("t = 0.270754320697: Disengaged -> Engaged", 12 decimals) as well.
+messages ("t = 0.2707543206970123: Disengaged -> Engaged", the time in full) as well.
 
 Enumerations are numbered from 1 in the order modelDescription.xml lists their items.
 
@@ -46,7 +46,7 @@ EXACT (1e-9, relative or absolute): with inputs held over each step and a torque
   acceleration jump of at most 1500 rad/s^2 that is 1.5e-10 rad/s). 1e-9 leaves a margin of 5
   or more and is 1000 times tighter than the FMU's rtol 1e-6, so any truncation error would show.
 EVENT_TIME_TOL (1e-9 s): event times derived from exact outputs, and the logged times (printed
-  to 12 decimals, 5e-13 s, located to about 1e-13 s).
+  in full, located to about 1e-13 s).
 RTOL_INTEGRATOR (1e-6): the FMU's default rtol, where the motion is not polynomial (a torque
   limit that follows the temperature while slipping), taken relative to the scale of the
   quantity; the reference is solve_ivp at rtol 1e-11, 1e5 times more accurate.

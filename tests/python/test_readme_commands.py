@@ -4,12 +4,13 @@ says (the scenario commands are tests/python/test_scenarios.py's).
 The commands run from a temporary folder laid out like the repository (fmu/ and examples/
 linked, an empty out/), with the venv's fmpy, so that the repository's out/ is left alone.
 Each command must exit 0, print no warning and write its output file; each output file has its
-check, from the closed forms in conftest.py or from the README's own words (a command without a
-check fails, so a new README command needs one).
+check (given the result and the command), from the closed forms in conftest.py or from the
+README's own words (a command without a check fails, so a new README command needs one).
 """
 
 import math
 import re
+from pathlib import Path
 import shlex
 import subprocess
 import sys
@@ -19,25 +20,40 @@ import fmpy
 import numpy as np
 import pytest
 
-from conftest import CONE_FMU, DOG_FMU, ROOT, cone_lock, fmu_defaults, r_eff
+from conftest import CONE_FMU, DOG_FMU, ROOT, cone_lock, fmu_defaults, r_eff, slip_zero_time
 
 sys.path.insert(0, str(ROOT / "scripts"))
-from scenarios import read_result  # noqa: E402 (fmpy's read_csv cannot read Booleans back)
+import scenarios  # noqa: E402 (scripts/scenarios.py, after its directory is on sys.path)
 
 README = ROOT / "README.md"
-FMPY = ROOT / ".venv" / "bin" / "fmpy"
+# The venv's fmpy, beside the interpreter that runs the tests.
+FMPY = Path(sys.executable).parent / "fmpy"
 
 
 def readme_commands():
-    """The `fmpy simulate` commands of README.md's sh blocks, continuation lines joined, in
-    README order, without the scenario commands."""
+    """The `fmpy simulate` commands of README.md's sh blocks, continuation lines joined and
+    comments dropped as sh does, in README order, without the scenario commands (those are
+    tests/python/test_scenarios.py's)."""
+    theirs = {scenarios.command(name) for name in scenarios.names()}
     commands = []
     for block in re.findall(r"```sh\n(.*?)```", README.read_text(), re.S):
         for line in block.replace("\\\n", " ").splitlines():
-            line = line.strip()
-            if line.startswith("fmpy simulate") and "scenarios/" not in line:
-                commands.append(" ".join(line.split()))
+            words = shlex.split(line, comments=True)
+            command = shlex.join(words)
+            if words[:2] == ["fmpy", "simulate"] and " ".join(line.split()) not in theirs:
+                commands.append(command)
     return commands
+
+
+def start_values(command):
+    """The --start-values of a command as {name: text}."""
+    args = shlex.split(command)
+    i = args.index("--start-values") + 1
+    pairs = []
+    while i < len(args) and not args[i].startswith("--"):
+        pairs.append(args[i])
+        i += 1
+    return dict(zip(pairs[::2], pairs[1::2]))
 
 
 def output_file(command):
@@ -52,20 +68,20 @@ def first_row(r, where):
     return float(r["time"][np.argmax(where)])
 
 
-def check_cone_default(r):
+def check_cone_default(r, _command):
     t_slip = cone_lock(fmu_defaults(CONE_FMU))["t_slip"]
     assert f"locks at {t_slip:.4f} s" in README.read_text()
     assert len(r["time"]) == 401 and r["time"][-1] == pytest.approx(0.4)
     assert not r["locked"][r["time"] < t_slip].any() and r["locked"][r["time"] > t_slip].all()
 
 
-def check_cone_n300(r):
+def check_cone_n300(r, _command):
     t_slip = cone_lock(dict(fmu_defaults(CONE_FMU), N=300.0, J_F=0.05))["t_slip"]
     assert f"locks at {t_slip:.4f} s" in README.read_text()
     assert not r["locked"][r["time"] < t_slip].any() and r["locked"][r["time"] > t_slip].all()
 
 
-def check_cone_torques(r):
+def check_cone_torques(r, _command):
     # No torque on F, 20 N.m on B: the angular momentum grows at 20 N.m (cone.md section 8).
     p = dict(fmu_defaults(CONE_FMU), J_B=0.1, w_F_start=0.0)
     momentum = p["J_B"] * r["w_B"] + p["J_F"] * r["w_F"]
@@ -74,7 +90,7 @@ def check_cone_torques(r):
     assert len(r["time"]) == 1001 and r["F_N"][-1] == 400.0 and r["locked"][-1]
 
 
-def check_cone_table(r):
+def check_cone_table(r, _command):
     # Slipping rows: mu_kinetic = tau_K / (F_N r_eff), linear in |w| from 0.3 at 0 to 0.2 at
     # 200 rad/s.
     p = fmu_defaults(CONE_FMU)
@@ -84,24 +100,28 @@ def check_cone_table(r):
     assert slip.sum() > 10 and np.ptp(mu) > 0.01
 
 
-def check_dog_default(r):
+def check_dog_default(r, _command):
     assert len(r["time"]) == 101 and r["engaged"].all() and r["locked"].all()
 
 
-def check_dog_friction(r):
-    # f = (x_S - g - z) / (h - z) = 0.5 of T_max = 1000 N.m slips J_R = J_H = 1 together from
-    # w_R_start (the default) to 0 in J_red w / (f T_max) (dog.md section 4).
-    p = fmu_defaults(DOG_FMU)
-    f = (0.0095 - p["ring_hub_backlash"] - p["overlap_length_threshold"]) / (
+def check_dog_friction(r, command):
+    # The torque limit f T_max with the lever f = (x_S - g - z) / (h - z) (dog.md section 4)
+    # slips the shafts together at a constant rate: the slip w_R - w_H falls linearly to 0 in
+    # J_red (w_R0 - w_H0) / (f T_max).
+    p = dict(fmu_defaults(DOG_FMU), **{k: float(v) for k, v in start_values(command).items()})
+    f = (p["x_S"] - p["ring_hub_backlash"] - p["overlap_length_threshold"]) / (
         p["tooth_height"] - p["overlap_length_threshold"])
-    t_lock = 0.5 * p["w_R_start"] / (f * p["T_max_const"])
+    j_red = p["J_R"] * p["J_H"] / (p["J_R"] + p["J_H"])
+    t_lock = j_red * (p["w_R_start"] - p["w_H_start"]) / (f * p["T_max_const"])
+    assert 0 < f < 1
+    assert slip_zero_time(r["time"], r["w"]) == pytest.approx(t_lock, rel=1e-9)
     row = math.ceil(t_lock / 1e-3) * 1e-3
     assert f"locked from the {row:.3f} s row" in README.read_text()
     assert (r["mode"][r["time"] < t_lock] == -1).all()
     assert first_row(r, r["locked"]) == pytest.approx(row)
 
 
-def check_dog_backlash(r):
+def check_dog_backlash(r, _command):
     # What the README says of the run: held at the teeth (mode 1) from 4 ms, engaged (mode 2)
     # from the 64 ms row (the physics of this case: test_dog_dynamic.py).
     held, engaged = first_row(r, r["mode"] == 1), first_row(r, r["mode"] == 2)
@@ -110,11 +130,20 @@ def check_dog_backlash(r):
     assert (r["mode"][(r["time"] >= held) & (r["time"] < engaged - 2e-3)] == 1).all()
 
 
+def check_cone_no_stop(r, _command):
+    # The massless linkage with viscous friction b = translational_viscous_coefficient moves at
+    # F_S / b (cone.md section 7); without the back stop nothing holds it at 0.
+    b = fmu_defaults(CONE_FMU)["translational_viscous_coefficient"]
+    assert r["X"][-1] == pytest.approx(-100.0 / b * 0.1, rel=1e-9)
+    assert f"X = {r['X'][-1] * 1e3:.0f} mm at 0.1 s" in README.read_text()
+
+
 CHECKS = {
     "out/cone.csv": check_cone_default,
     "out/cone_N300.csv": check_cone_n300,
     "out/cone_torques.csv": check_cone_torques,
     "out/cone_table.csv": check_cone_table,
+    "out/cone_no_stop.csv": check_cone_no_stop,
     "out/dog.csv": check_dog_default,
     "out/dog_friction.csv": check_dog_friction,
     "out/dog_backlash.csv": check_dog_backlash,
@@ -160,4 +189,4 @@ def test_readme_command(workdir, command):
     assert proc.returncode == 0, proc.stderr
     assert "Warning" not in proc.stdout + proc.stderr, proc.stdout + proc.stderr
     out = output_file(command)
-    CHECKS[out](read_result(workdir / out))
+    CHECKS[out](scenarios.read_result(workdir / out), command)

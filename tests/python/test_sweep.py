@@ -39,6 +39,7 @@ import subprocess
 import sys
 import zipfile
 
+import dask
 import fmpy
 import numpy as np
 import pandas as pd
@@ -85,7 +86,11 @@ def config(cone_md):
 
 @pytest.fixture(scope="module")
 def client():
-    client = sweep.connect(None, workers=2, timeout=10)
+    # distributed's connect timeouts (30 s by default) raised for a machine busy with other
+    # work: a guard against a hang, not a measure of speed.
+    with dask.config.set({"distributed.comm.timeouts.connect": "300s",
+                          "distributed.comm.timeouts.tcp": "300s"}):
+        client = sweep.connect(None, workers=2, timeout=10)
     yield client
     client.close()
     client.cluster.close()
@@ -253,6 +258,19 @@ def test_cli_compare_serial_tables_plots(tmp_path, serial_table):
         for metric in ("t_lock_interp", "E_loss_end"):
             png = table.with_name(f"results_{metric}.png")
             assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+
+
+def test_a_new_sweep_removes_the_plots_of_the_old_one(tmp_path):
+    """The plots beside a table belong to it: those of the table a sweep replaces (by its
+    columns, whatever FMU it was) and of the new one's metrics go; other files stay."""
+    table = tmp_path / "results.parquet"
+    pd.DataFrame({"run": [0], "w_H_start": [1.0], "t_lock_sample": [0.0]}).to_parquet(table)
+    old = [tmp_path / "results_t_lock_sample.png", tmp_path / "results_w_H_start.png"]
+    new, other = tmp_path / "results_E_loss_end.png", tmp_path / "notes_t_lock_sample.png"
+    for path in (*old, new, other):
+        path.write_bytes(b"png")
+    sweep.remove_plots(table, ["status", "E_loss_end"])
+    assert not any(p.exists() for p in (*old, new)) and other.exists()
 
 
 def test_plots_use_the_display_units(dog_fmu_path):

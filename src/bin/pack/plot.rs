@@ -53,18 +53,31 @@ pub fn panels(title: &str, panels: &[Panel]) -> Result<String, String> {
     Ok(svg)
 }
 
-/// A linear axis with ticks of our choosing, labelled by [`number`] (plotters' own combinator
-/// for chosen ticks, `WithKeyPoints`, cannot take a label formatter for `f64`).
+/// A linear axis with ticks of our choosing, labelled by [`number`] with as many decimals as
+/// the tick spacing needs (plotters' own combinator for chosen ticks, `WithKeyPoints`, cannot
+/// take a label formatter for `f64`).
 struct Axis {
     linear: RangedCoordf64,
     ticks: Vec<f64>,
+    decimals: usize,
 }
 
 impl Axis {
     fn new(range: Range<f64>, ticks: Vec<f64>) -> Axis {
+        let spacing = ticks
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        // One decimal more than the spacing's first digit: 0.05 -> 3, 200 -> 0 (trimmed).
+        let decimals = if spacing.is_finite() && spacing > 0.0 {
+            (1.0 - libm::log10(spacing).floor()).clamp(0.0, 15.0) as usize
+        } else {
+            6
+        };
         Axis {
             linear: range.into(),
             ticks,
+            decimals,
         }
     }
 }
@@ -85,7 +98,10 @@ impl Ranged for Axis {
 
 impl ValueFormatter<f64> for Axis {
     fn format(value: &f64) -> String {
-        number(*value)
+        number(*value, 6)
+    }
+    fn format_ext(&self, value: &f64) -> String {
+        number(*value, self.decimals)
     }
 }
 
@@ -101,15 +117,27 @@ fn draw(panel: &Panel, area: &Area<'_>, last: bool) -> Result<(), Box<dyn std::e
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    // A flag or a mode: few distinct whole values, ticked at exactly those.
+    // A flag (0/1) or a mode (-1 to 3): whole values in [-1, 4] only, ticked at the values it
+    // takes, a flag always at 0 and 1.
     let mut levels: Vec<f64> = values().map(|&(_, y)| y).collect();
     levels.sort_by(f64::total_cmp);
     levels.dedup();
-    let discrete = levels.len() <= 5 && levels.iter().all(|y| y.fract() == 0.0);
+    let discrete = levels
+        .iter()
+        .all(|y| y.fract() == 0.0 && (-1.0..=4.0).contains(y));
     let (y_ticks, low, high) = if discrete {
-        (levels.clone(), y0 - 0.2, y1 + 0.2)
+        if levels.iter().all(|y| *y == 0.0 || *y == 1.0) {
+            levels = vec![0.0, 1.0];
+        }
+        let (first, last) = (levels[0], levels[levels.len() - 1]);
+        (levels, first - 0.2, last + 0.2)
     } else {
-        let pad = ((y1 - y0) * 0.06).max(1e-9 + y1.abs() * 0.05);
+        // A constant series sits in the middle of a range of half its size either way.
+        let pad = if y1 > y0 {
+            (y1 - y0) * 0.06
+        } else {
+            (y1.abs() * 0.5).max(1e-9)
+        };
         let ticks = nice_ticks(y0 - pad, y1 + pad, 4);
         (ticks, y0 - pad, y1 + pad)
     };
@@ -119,7 +147,7 @@ fn draw(panel: &Panel, area: &Area<'_>, last: bool) -> Result<(), Box<dyn std::e
         .margin(8)
         .margin_right(16)
         .x_label_area_size(if last { 48 } else { 28 })
-        .y_label_area_size(76)
+        .y_label_area_size(92)
         .build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()
@@ -170,16 +198,21 @@ fn nice_ticks(low: f64, high: f64, count: u32) -> Vec<f64> {
         .map(|m| m * magnitude)
         .find(|s| *s >= 0.7 * raw)
         .unwrap_or(10.0 * magnitude);
-    let first = (low / step).ceil() as i64;
-    let last = (high / step).floor() as i64;
+    // Ends on the bounds when they are multiples of the step, despite rounding.
+    let first = (low / step - 1e-9).ceil() as i64;
+    let last = (high / step + 1e-9).floor() as i64;
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
-/// A tick value as people write it: `1500`, `0.25`, `-0.1` (no trailing `.0`, no
-/// `0.30000000000000004`).
-fn number(v: f64) -> String {
-    let text = format!("{:.6}", v);
-    let text = text.trim_end_matches('0').trim_end_matches('.');
+/// A tick value as people write it, to `decimals` places: `1500`, `0.25`, `-0.1` (no trailing
+/// `.0`, no `0.30000000000000004`).
+fn number(v: f64, decimals: usize) -> String {
+    let text = format!("{v:.decimals$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &text
+    };
     if text == "-0" {
         "0".into()
     } else {
@@ -191,30 +224,34 @@ fn number(v: f64) -> String {
 mod tests {
     use super::*;
 
+    fn labels(low: f64, high: f64, count: u32) -> Vec<String> {
+        let axis = Axis::new(low..high, nice_ticks(low, high, count));
+        axis.ticks.iter().map(|v| axis.format_ext(v)).collect()
+    }
+
     #[test]
     fn ticks_are_round_and_written_plainly() {
-        let labels = |low, high, count| -> Vec<String> {
-            nice_ticks(low, high, count)
-                .into_iter()
-                .map(number)
-                .collect()
-        };
-        assert_eq!(
-            labels(0.0, 0.4, 8),
-            [
-                "0", "0.05", "0.1", "0.15", "0.2", "0.25", "0.3", "0.35", "0.4"
-            ]
-        );
+        let quarter_tenths = [
+            "0", "0.05", "0.1", "0.15", "0.2", "0.25", "0.3", "0.35", "0.4",
+        ];
+        assert_eq!(labels(0.0, 0.4, 8), quarter_tenths);
         assert_eq!(
             labels(480.0, 1520.0, 5),
             ["600", "800", "1000", "1200", "1400"]
         );
-        assert_eq!(
-            labels(-1030.0, 30.0, 5),
-            ["-1000", "-800", "-600", "-400", "-200", "0"]
-        );
-        assert_eq!(number(0.30000000000000004), "0.3");
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(number(1500.0), "1500");
+        let negative = ["-1000", "-800", "-600", "-400", "-200", "0"];
+        assert_eq!(labels(-1030.0, 30.0, 5), negative);
+        // A tiny span keeps its digits.
+        let tiny = [
+            "0.00000001",
+            "0.000000015",
+            "0.00000002",
+            "0.000000025",
+            "0.00000003",
+        ];
+        assert_eq!(labels(1e-8, 3e-8, 4), tiny);
+        assert_eq!(number(0.30000000000000004, 6), "0.3");
+        assert_eq!(number(-0.0, 6), "0");
+        assert_eq!(number(1500.0, 0), "1500");
     }
 }
