@@ -1118,7 +1118,7 @@ fn a_mode_change_at_the_start_is_logged() {
     assert!(
         texts
             .iter()
-            .any(|m| m.contains("t = 0.000000000000: Locked -> Slipping-")),
+            .any(|m| m.contains("t = 0: Locked -> Slipping-")),
         "{texts:?}"
     );
 }
