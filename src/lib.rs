@@ -6,6 +6,7 @@
 //! | module | concern |
 //! |---|---|
 //! | [`fmi`] | the FMI 2.0 C boundary: exported functions, panic guard, logger |
+//! | [`logging`] | FMI statuses, log categories, the instance's logger |
 //! | [`instance`] | the generic instance and its life-cycle state machine |
 //! | [`variables`] | the variable table: value references, start values, units |
 //! | [`model_description`] | the `modelDescription.xml` generator and the GUID |
@@ -19,6 +20,7 @@
 pub mod fmi;
 pub mod instance;
 pub mod integrator;
+pub mod logging;
 pub mod model_description;
 pub mod models;
 pub mod physics;

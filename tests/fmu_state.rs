@@ -5,10 +5,10 @@
 //! functions (handles, NULL arguments), `tests/python/test_fmu_state.py` a state carried from
 //! one process to another.
 
-use clutch_fmu::fmi::logger::Logger;
 use clutch_fmu::instance::lifecycle::Function;
 use clutch_fmu::instance::snapshot::{FORMAT_VERSION, MAGIC};
 use clutch_fmu::instance::{Component, Instance, Model, StateBox};
+use clutch_fmu::logging::Logger;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::{BaseType, Value};
@@ -26,7 +26,7 @@ struct Case<'a> {
 const H: f64 = 1e-3;
 
 fn new_instance<M: Model>() -> Instance<M> {
-    let log = Logger::new(None, std::ptr::null_mut(), c"fmu-state".into(), false);
+    let log = Logger::new(None, c"fmu-state".into(), false);
     Instance::<M>::new(log)
 }
 

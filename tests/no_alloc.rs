@@ -4,9 +4,9 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use clutch_fmu::fmi::logger::Logger;
 use clutch_fmu::instance::lifecycle::Function;
 use clutch_fmu::instance::{Component, Instance, Model};
+use clutch_fmu::logging::Logger;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::Value;
@@ -49,7 +49,7 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 fn do_step_allocates_nothing_across_slip_lock_and_unlock() {
     // The counter sees allocations.
     assert_eq!(allocations_in(|| drop(std::hint::black_box(vec![1u8]))), 1);
-    let log = Logger::new(None, std::ptr::null_mut(), c"no-alloc".into(), false);
+    let log = Logger::new(None, c"no-alloc".into(), false);
     let mut instance = Instance::<Cone>::new(log);
     let vr = Cone::description().table.value_references();
     let tau_b = [vr["tau_B"]];
@@ -98,7 +98,7 @@ fn do_step_allocates_nothing_in_any_configuration() {
     for model in 1..=4 {
         for interpolation in 1..=2 {
             for linkage in 1..=2 {
-                let log = Logger::new(None, std::ptr::null_mut(), c"no-alloc".into(), false);
+                let log = Logger::new(None, c"no-alloc".into(), false);
                 let mut instance = Instance::<Cone>::new(log);
                 let ints = [
                     vr["friction_model"],
@@ -196,7 +196,7 @@ fn dog_do_step_allocates_nothing() {
         ),
     ];
     for (ints, reals) in cases {
-        let log = Logger::new(None, std::ptr::null_mut(), c"no-alloc".into(), false);
+        let log = Logger::new(None, c"no-alloc".into(), false);
         let mut instance = Instance::<Dog>::new(log);
         for &(name, value) in ints {
             instance

@@ -15,9 +15,10 @@ use std::ptr;
 use fmi_sys::fmi2::*;
 
 use super::ffi::{self, c_str, required, slice, slice_mut, with_instance};
-use super::logger::Logger;
-use crate::instance::Status;
+use super::logger;
 use crate::instance::lifecycle::Function;
+use crate::logging::Logger;
+use crate::logging::{Category, Status};
 use crate::variables::Value;
 
 /// Turns an argument conversion error into a logged `fmi2Error` of `$f`.
@@ -118,12 +119,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
     catch_unwind(AssertUnwindSafe(body)).unwrap_or_else(|panic| {
         // SAFETY: FMI calling conventions, see above.
         if let Some(f) = unsafe { functions.as_ref() } {
-            let log = Logger::new(
-                f.logger,
-                f.componentEnvironment,
-                c"fmi2Instantiate".into(),
-                true,
-            );
+            // SAFETY: the importer's callbacks, valid for the life of the logger.
+            let sink = unsafe { logger::sink(f.logger, f.componentEnvironment) };
+            let log = Logger::new(sink, c"fmi2Instantiate".into(), true);
             let what = ffi::panic_message(panic.as_ref());
             log.error(&format!(
                 "fmi2Instantiate: internal error ({what}); no instance created"
@@ -154,9 +152,10 @@ unsafe fn instantiate(
         Ok(Some(n)) if !n.is_empty() => (*n).to_owned(),
         _ => "fmi2Instantiate".to_owned(),
     };
+    // SAFETY: the importer's callbacks, valid until fmi2FreeInstance (FMI 2.0 section 2.1.5).
+    let sink = unsafe { logger::sink(functions.logger, functions.componentEnvironment) };
     let log = Logger::new(
-        functions.logger,
-        functions.componentEnvironment,
+        sink,
         std::ffi::CString::new(shown).unwrap_or_default(),
         flag(logging_on),
     );
@@ -188,7 +187,7 @@ unsafe fn instantiate(
     if let Ok(Some(location)) = unsafe { c_str(resource_location, "fmuResourceLocation") } {
         log.log(
             Status::Ok,
-            super::logger::Category::All,
+            Category::All,
             &format!("fmi2Instantiate: fmuResourceLocation = {location} (not used)"),
         );
     }
@@ -504,7 +503,7 @@ unsafe fn existing_state<'a>(
     f: Function,
     s: fmi2FMUstate,
     arg: &str,
-) -> Result<&'a mut ffi::StateHandle, crate::instance::Status> {
+) -> Result<&'a mut ffi::StateHandle, Status> {
     if s.is_null() {
         return Err(comp.reject(f, &format!("{arg} is NULL")));
     }
@@ -963,7 +962,7 @@ fn not_provided(
     let what = status_kind(s);
     comp.logger().log(
         Status::Discard,
-        super::logger::Category::StatusWarning,
+        Category::StatusWarning,
         &format!(
             "{}: status kind {what} is not provided by this function (steps are synchronous; \
              fmi2GetRealStatus answers fmi2LastSuccessfulTime, fmi2GetBooleanStatus answers \

@@ -7,7 +7,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use fmi_sys::fmi2::{fmi2Component, fmi2FMUstate, fmi2Status};
 
 use crate::instance::lifecycle::Function;
-use crate::instance::{Component, Outcome, StateBox, Status};
+use crate::instance::{Component, Outcome, StateBox};
+use crate::logging::{Category, Logger, Status};
 
 /// Marks a live handle; cleared when the instance is freed.
 const MAGIC: u64 = u64::from_be_bytes(*b"clutchFM");
@@ -124,7 +125,7 @@ pub unsafe fn with_instance(
             let what = panic_message(panic.as_ref());
             h.component.logger().log(
                 Status::Fatal,
-                super::logger::Category::StatusError,
+                Category::StatusError,
                 &format!(
                     "{}: internal error ({what}); the instance is unusable, free it",
                     function.name()
@@ -140,7 +141,7 @@ pub unsafe fn with_instance(
 ///
 /// # Safety
 /// As for [`handle`].
-pub unsafe fn with_logger(c: fmi2Component, body: impl FnOnce(&super::logger::Logger)) {
+pub unsafe fn with_logger(c: fmi2Component, body: impl FnOnce(&Logger)) {
     // SAFETY: the caller's contract.
     if let Some(h) = unsafe { handle(c) } {
         let _ = catch_unwind(AssertUnwindSafe(|| body(h.component.logger())));
@@ -243,7 +244,6 @@ mod tests {
 
     use super::*;
     use crate::fmi::api;
-    use crate::fmi::logger::Logger;
     use crate::instance::{Instance, Model};
     use crate::models::cone::Cone;
     use crate::models::panicky::{Panicky, TRIGGER};
@@ -272,12 +272,11 @@ mod tests {
         static CAPTURE: Capture = Capture;
         let _ = log::set_logger(&CAPTURE);
         log::set_max_level(log::LevelFilter::Trace);
-        let log = Logger::new(
-            Some(callback_logger_handler),
-            std::ptr::null_mut(),
-            c"panicky".into(),
-            false,
-        );
+        // SAFETY: fmi-sys's handler has the FMI signature and ignores the environment.
+        let sink = unsafe {
+            crate::fmi::logger::sink(Some(callback_logger_handler), std::ptr::null_mut())
+        };
+        let log = Logger::new(sink, c"panicky".into(), false);
         let c = into_handle(Box::new(Instance::<Panicky>::new(log)));
         let vrs = Cone::description().table.value_references();
         let tau_b = vrs["tau_B"];

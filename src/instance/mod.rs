@@ -11,36 +11,12 @@ use std::any::Any;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use fmi_sys::fmi2;
-
-use crate::fmi::logger::{Category, Logger};
 use crate::integrator::StepReport;
+use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
 use crate::variables::{BaseType, Causality, Num, Slot, Value, Variability};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
-
-/// The status an FMI function returns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-}
-
-impl Status {
-    pub fn to_fmi(self) -> fmi2::fmi2Status {
-        match self {
-            Status::Ok => fmi2::fmi2Status_fmi2OK,
-            Status::Warning => fmi2::fmi2Status_fmi2Warning,
-            Status::Discard => fmi2::fmi2Status_fmi2Discard,
-            Status::Error => fmi2::fmi2Status_fmi2Error,
-            Status::Fatal => fmi2::fmi2Status_fmi2Fatal,
-        }
-    }
-}
 
 /// Result of an instance method: the status to return, after the message has been logged.
 pub type Outcome = Result<Status, Status>;

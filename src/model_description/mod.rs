@@ -6,7 +6,7 @@
 
 mod xml;
 
-use crate::fmi::logger::CATEGORIES;
+use crate::logging::CATEGORIES;
 use crate::variables::{Causality, Field, Kind, Quantity, Unit, Value, Variability, VariableTable};
 
 /// What a model states about itself beyond its variables.

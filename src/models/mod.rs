@@ -11,8 +11,8 @@ pub mod panicky;
 pub const PANIC_TEST_MESSAGE: &str = "provoked for the test";
 pub mod shared;
 
-use crate::fmi::logger::Logger;
 use crate::instance::{Component, Instance, Model};
+use crate::logging::Logger;
 use cone::Cone;
 use dog::Dog;
 
