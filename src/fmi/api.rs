@@ -976,7 +976,7 @@ fn not_provided(
 /// `fmi2GetStatus`: no kind applies to synchronous steps.
 ///
 /// # Safety
-/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+/// `c` from `fmi2Instantiate`, `value` writable or NULL (NULL is refused with fmi2Error and a message naming it).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(
     c: fmi2Component,
@@ -996,7 +996,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
 ///
 /// # Safety
-/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+/// `c` from `fmi2Instantiate`, `value` writable or NULL (NULL is refused with fmi2Error and a message naming it).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(
     c: fmi2Component,
@@ -1020,7 +1020,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 /// `fmi2GetIntegerStatus`: no integer status exists.
 ///
 /// # Safety
-/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+/// `c` from `fmi2Instantiate`, `value` writable or NULL (NULL is refused with fmi2Error and a message naming it).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: fmi2Component,
@@ -1040,7 +1040,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (the FMU never asks to end the simulation).
 ///
 /// # Safety
-/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+/// `c` from `fmi2Instantiate`, `value` writable or NULL (NULL is refused with fmi2Error and a message naming it).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: fmi2Component,
@@ -1065,7 +1065,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 /// steps).
 ///
 /// # Safety
-/// `c` from `fmi2Instantiate`, `value` NULL or writable.
+/// `c` from `fmi2Instantiate`, `value` writable or NULL (NULL is refused with fmi2Error and a message naming it).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: fmi2Component,

@@ -36,9 +36,21 @@ pub fn into_handle(component: Box<dyn Component>) -> fmi2Component {
 /// # Safety
 /// `c` is NULL or a pointer returned by [`into_handle`] and not yet freed.
 unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut Handle> {
-    // SAFETY: by the contract above, a non-NULL `c` points to a live `Handle`.
-    let h = unsafe { c.cast::<Handle>().as_mut() }?;
-    (h.magic == MAGIC).then_some(h)
+    let h = c.cast::<Handle>();
+    if h.is_null() {
+        return None;
+    }
+    // The tag is read through the raw pointer before any reference is formed: a `&mut` to
+    // something that is not a live `Handle` would already be undefined behaviour.
+    // SAFETY: by the contract above, a non-NULL `c` points to a `Handle`, whose first field
+    // (`repr(C)`) is the magic number.
+    let magic = unsafe { std::ptr::addr_of!((*h).magic).read() };
+    if magic != MAGIC {
+        return None;
+    }
+    // SAFETY: a live `Handle` (its tag says so), owned by the importer and used by one call
+    // at a time (FMI 2.0 section 2.1.5: an instance is not called from two threads at once).
+    unsafe { h.as_mut() }
 }
 
 /// Frees the instance behind `c` (NULL is ignored).
@@ -79,9 +91,19 @@ pub fn into_state_handle(state: StateBox) -> fmi2FMUstate {
 /// # Safety
 /// `s` is NULL or a pointer returned by [`into_state_handle`] and not yet freed.
 pub unsafe fn state_handle<'a>(s: fmi2FMUstate) -> Option<&'a mut StateHandle> {
-    // SAFETY: by the contract above, a non-NULL `s` points to a live `StateHandle`.
-    let h = unsafe { s.cast::<StateHandle>().as_mut() }?;
-    (h.magic == STATE_MAGIC).then_some(h)
+    let h = s.cast::<StateHandle>();
+    if h.is_null() {
+        return None;
+    }
+    // The tag first, through the raw pointer, as in [`handle`].
+    // SAFETY: by the contract above, a non-NULL `s` points to a `StateHandle`, whose first
+    // field (`repr(C)`) is the magic number.
+    let magic = unsafe { std::ptr::addr_of!((*h).magic).read() };
+    if magic != STATE_MAGIC {
+        return None;
+    }
+    // SAFETY: a live `StateHandle` (its tag says so), owned by the importer.
+    unsafe { h.as_mut() }
 }
 
 /// Frees the FMU state behind `s`; `false` if it is not one.
@@ -102,6 +124,11 @@ pub unsafe fn free_state_handle(s: fmi2FMUstate) -> bool {
 /// Runs `body` on the instance behind `c` after checking that `function` is allowed in its
 /// current state, inside a panic guard: a panic is logged, poisons the instance and returns
 /// `fmi2Fatal`. A NULL or unknown handle gives `fmi2Error` (there is no logger to tell).
+///
+/// The importer's logger callback runs inside `body`, while the instance is borrowed mutably:
+/// a callback that called a function of the same instance would alias that borrow. We rely on
+/// FMI 2.0's calling rules, under which an instance's functions are called one at a time and
+/// never from inside one of its own callbacks.
 ///
 /// # Safety
 /// As for [`handle`].
