@@ -95,7 +95,7 @@ impl BaseType {
 }
 
 impl Kind {
-    pub fn base_type(&self) -> BaseType {
+    pub const fn base_type(&self) -> BaseType {
         match self {
             Kind::Real { .. } => BaseType::Real,
             Kind::Integer { .. } | Kind::Enumeration(_) => BaseType::Integer,
@@ -246,6 +246,8 @@ impl Shape {
 /// Rust types that can hold a variable: scalars, vectors and matrices of f64, i32 and bool.
 pub trait Storage {
     const SHAPE: Shape;
+    /// The base type a variable of this storage is accessed with.
+    const BASE: BaseType;
     fn slot(&self) -> Slot<'_>;
     fn slot_mut(&mut self) -> SlotMut<'_>;
 }
@@ -254,6 +256,7 @@ macro_rules! impl_storage {
     ($t:ty, $variant:ident) => {
         impl Storage for $t {
             const SHAPE: Shape = Shape::Scalar;
+            const BASE: BaseType = BaseType::$variant;
             fn slot(&self) -> Slot<'_> {
                 Slot::$variant(std::slice::from_ref(self))
             }
@@ -263,6 +266,7 @@ macro_rules! impl_storage {
         }
         impl<const N: usize> Storage for [$t; N] {
             const SHAPE: Shape = Shape::Vector(N);
+            const BASE: BaseType = BaseType::$variant;
             fn slot(&self) -> Slot<'_> {
                 Slot::$variant(self)
             }
@@ -272,6 +276,7 @@ macro_rules! impl_storage {
         }
         impl<const R: usize, const C: usize> Storage for [[$t; C]; R] {
             const SHAPE: Shape = Shape::Matrix(R, C);
+            const BASE: BaseType = BaseType::$variant;
             fn slot(&self) -> Slot<'_> {
                 Slot::$variant(self.as_flattened())
             }
@@ -284,6 +289,12 @@ macro_rules! impl_storage {
 impl_storage!(f64, Real);
 impl_storage!(i32, Integer);
 impl_storage!(bool, Boolean);
+
+/// Whether a variable declared with `meta` can be stored as `base` (an Enumeration as an
+/// Integer). [`model_variables!`] checks every field with it at compile time.
+pub const fn fits(base: BaseType, meta: Meta) -> bool {
+    meta.kind.base_type() as u8 == base as u8
+}
 
 /// One declared field of a model's variable struct `S`.
 pub struct Field<S> {
@@ -305,12 +316,29 @@ pub enum Value {
 
 /// Declares a model's variables: the struct, its start values and its field table.
 ///
-/// ```ignore
+/// ```
+/// use clutch_fmu::model_variables;
+/// use clutch_fmu::variables::{Meta, units};
 /// model_variables! {
 ///     /// Variables of the example.
 ///     pub struct ExampleVariables {
 ///         /// external torque
 ///         tau: f64 = 0.0, Meta::input(&units::TORQUE);
+///     }
+/// }
+/// assert_eq!(ExampleVariables::FIELDS[0].name, "tau");
+/// ```
+///
+/// A `Meta` that does not fit the field's type does not compile:
+///
+/// ```compile_fail,E0080
+/// use clutch_fmu::model_variables;
+/// use clutch_fmu::variables::{Meta, units};
+/// model_variables! {
+///     /// Variables of the example.
+///     pub struct ExampleVariables {
+///         /// external torque, stored as a flag
+///         tau: bool = false, Meta::input(&units::TORQUE);
 ///     }
 /// }
 /// ```
@@ -335,6 +363,18 @@ macro_rules! model_variables {
                 Self { $( $field: $start, )* }
             }
         }
+
+        // A `Meta` whose kind does not fit the field's Rust type is a compile error here,
+        // not a failed `fmi2Instantiate` at run time.
+        const _: () = {
+            $( assert!(
+                $crate::variables::fits(<$ty as $crate::variables::Storage>::BASE, $meta),
+                concat!(
+                    "model_variables!: the Meta of `", stringify!($field),
+                    "` does not fit its type `", stringify!($ty), "`"
+                )
+            ); )*
+        };
 
         impl $name {
             /// The declaration of every field, in value-reference order.
