@@ -1,38 +1,91 @@
-//! The clutch models and the choice between them by GUID at `fmi2Instantiate`.
+//! The clutch models, and their registry ([`MODELS`]): the one list that `fmi2Instantiate`,
+//! the packer and the tests iterate. A new model is a module here and one entry in the list.
 
 pub mod cone;
 pub mod dog;
 pub mod friction_clutch;
 #[cfg(any(test, feature = "panic-test"))]
 pub mod panicky;
+pub mod shared;
+
+use std::marker::PhantomData;
+
+use crate::instance::{Component, Instance, Model};
+use crate::logging::Logger;
+use crate::model_description::DefaultExperiment;
+use dog::Dog;
 
 /// The message of the panic that a `panic-test` build provokes (`panicky.rs`): found in a
 /// library, it marks a test build, which the packer refuses.
 pub const PANIC_TEST_MESSAGE: &str = "provoked for the test";
-pub mod shared;
 
-use crate::instance::{Component, Instance, Model};
-use crate::logging::Logger;
-use cone::Cone;
-use dog::Dog;
+/// One model of this library, without its types: what the C boundary, the packer and the
+/// tests need of it.
+pub trait Registered: Sync {
+    /// `modelIdentifier`: the FMU's name and its binary's file name.
+    fn identifier(&self) -> &'static str;
+    /// The GUID of its model description, which `fmi2Instantiate` is given.
+    fn guid(&self) -> &'static str;
+    /// Its `modelDescription.xml`.
+    fn xml(&self) -> &'static str;
+    fn default_experiment(&self) -> DefaultExperiment;
+    /// A new instance (`fmi2Instantiate` after its checks).
+    fn instantiate(&self, log: Logger) -> Box<dyn Component>;
+}
+
+/// The registry entry of model `M`.
+struct Entry<M>(PhantomData<fn() -> M>);
+
+impl<M: Model> Registered for Entry<M> {
+    fn identifier(&self) -> &'static str {
+        M::description().info.identifier
+    }
+    fn guid(&self) -> &'static str {
+        &M::description().guid
+    }
+    fn xml(&self) -> &'static str {
+        &M::description().xml
+    }
+    fn default_experiment(&self) -> DefaultExperiment {
+        M::description().info.default_experiment
+    }
+    fn instantiate(&self, log: Logger) -> Box<dyn Component> {
+        Box::new(Instance::<M>::new(log))
+    }
+}
+
+/// The Cone's instances: in a `panic-test` build, a Cone that panics on demand.
+#[cfg(not(feature = "panic-test"))]
+type ConeInstances = cone::Cone;
+#[cfg(feature = "panic-test")]
+type ConeInstances = panicky::Panicky;
+
+/// Every model of this library, in the order the packer and the tests list them.
+pub static MODELS: [&dyn Registered; 2] = [
+    &Entry::<ConeInstances>(PhantomData),
+    &Entry::<Dog>(PhantomData),
+];
+
+/// The registered model with modelIdentifier `identifier`.
+pub fn find(identifier: &str) -> Option<&'static dyn Registered> {
+    MODELS.iter().copied().find(|m| m.identifier() == identifier)
+}
 
 /// A new instance of the model whose GUID is `guid`. One binary serves every model; the GUID
 /// an importer passes comes from the modelDescription.xml beside it.
 pub fn instantiate(guid: &str, log: Logger) -> Result<Box<dyn Component>, String> {
-    let cone = &Cone::description().guid;
-    let dog = &Dog::description().guid;
-    if guid == cone {
-        #[cfg(feature = "panic-test")]
-        return Ok(Box::new(Instance::<panicky::Panicky>::new(log)));
-        #[cfg(not(feature = "panic-test"))]
-        return Ok(Box::new(Instance::<Cone>::new(log)));
+    match MODELS.iter().find(|m| m.guid() == guid) {
+        Some(model) => Ok(model.instantiate(log)),
+        None => {
+            let known: Vec<String> = MODELS
+                .iter()
+                .map(|m| format!("{}: \"{}\"", m.identifier(), m.guid()))
+                .collect();
+            Err(format!(
+                "fmuGUID = \"{guid}\" does not match the GUID of any model description of this \
+                 binary ({}); the binary and modelDescription.xml do not belong together",
+                known.join(", ")
+            ))
+        }
     }
-    if guid == dog {
-        return Ok(Box::new(Instance::<Dog>::new(log)));
-    }
-    Err(format!(
-        "fmuGUID = \"{guid}\" does not match the GUID of any model description of this binary \
-         (Cone: \"{cone}\", Dog: \"{dog}\"); the binary and modelDescription.xml do not belong \
-         together"
-    ))
 }
