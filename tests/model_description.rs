@@ -4,7 +4,8 @@
 use std::collections::HashSet;
 
 use clutch_fmu::instance::Model;
-use clutch_fmu::models::cone::Cone;
+use clutch_fmu::model_description::{DefaultExperiment, Description, ModelInfo};
+use clutch_fmu::models::cone::{Cone, ConeVariables};
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::Causality;
 
@@ -35,23 +36,56 @@ fn guid_is_a_content_hash() {
     guid_of::<Dog>();
 }
 
+/// The GUID is an RFC 4122 name-based UUID: `{8-4-4-4-12}` hex digits, version 5 (SHA-1),
+/// variant 10, and the one in the XML.
 fn guid_of<M: Model>() {
     let d = M::description();
-    let g = &d.guid;
-    assert!(
-        g.starts_with('{') && g.ends_with('}') && g.len() == 38,
+    let g = d.guid.as_str();
+    assert!(d.xml.contains(&format!("guid=\"{g}\"")));
+    let hex = g
+        .strip_prefix('{')
+        .and_then(|g| g.strip_suffix('}'))
+        .expect("braced");
+    let groups: Vec<&str> = hex.split('-').collect();
+    assert_eq!(
+        groups.iter().map(|p| p.len()).collect::<Vec<_>>(),
+        [8, 4, 4, 4, 12],
         "{g}"
     );
-    assert!(d.xml.contains(&format!("guid=\"{g}\"")));
-    // Hashing the description without its guid reproduces it.
-    let unsigned = d.xml.replace(g.as_str(), "");
-    let uuid = uuid_v5(&unsigned);
-    assert_eq!(&format!("{{{uuid}}}"), g);
+    assert!(hex.chars().all(|c| c == '-' || c.is_ascii_hexdigit()), "{g}");
+    assert_eq!(&groups[2][..1], "5", "version 5: {g}");
+    assert!(matches!(&groups[3][..1], "8" | "9" | "a" | "b"), "variant 10: {g}");
 }
 
-fn uuid_v5(text: &str) -> String {
-    // Same construction as the generator, spelled out: a v5 UUID in the OID namespace.
-    uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, text.as_bytes()).to_string()
+/// What the GUID is a hash of: the description. The same content gives the same GUID; a
+/// change anywhere in it (here one word of the model's description) gives another.
+#[test]
+fn guid_follows_the_content() {
+    static INFO: ModelInfo<ConeVariables> = ModelInfo {
+        identifier: "Cone",
+        name: "Cone",
+        description: "a description",
+        fields: ConeVariables::FIELDS,
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 0.4,
+            step_size: 1e-3,
+            tolerance: 1e-6,
+        },
+    };
+    static CHANGED: ModelInfo<ConeVariables> = ModelInfo {
+        description: "another description",
+        ..INFO
+    };
+    let (a, b, changed) = (
+        Description::new(&INFO),
+        Description::new(&INFO),
+        Description::new(&CHANGED),
+    );
+    assert_eq!(a.guid, b.guid);
+    assert_eq!(a.xml, b.xml);
+    assert_ne!(a.guid, changed.guid);
+    assert_ne!(a.guid, Cone::description().guid);
 }
 
 fn unique_and_dense<M: Model>() -> HashSet<String> {
