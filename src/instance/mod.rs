@@ -16,6 +16,7 @@ use fmi_sys::fmi2;
 use crate::fmi::logger::{Category, Logger};
 use crate::integrator::StepReport;
 use crate::model_description::Description;
+use crate::models::running::Running;
 use crate::variables::{BaseType, Causality, Num, Slot, Value, Variability};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
@@ -85,6 +86,18 @@ pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
     /// The model description, computed once.
     fn description() -> &'static Description<Self::Vars>;
 
+    /// Validates the parameters and sets up the model at the start time, before any decision
+    /// of its discrete state. The error names the parameter, its value and the rule.
+    fn configure(vars: &Self::Vars, experiment: &Experiment) -> Result<Self, String>;
+
+    /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
+    /// message and leaves the model unchanged.
+    fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
+
+    /// The running model behind the calls below.
+    fn running(&self) -> &dyn Running<Self::Vars>;
+    fn running_mut(&mut self) -> &mut dyn Running<Self::Vars>;
+
     /// Validates the parameters and inputs and sets up the state at the start time
     /// (`fmi2ExitInitializationMode`). The error names the parameter, its value and the rule.
     /// The mode decision at the start time is recorded in `report` (for `logEvents`).
@@ -92,11 +105,11 @@ pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
         vars: &Self::Vars,
         experiment: &Experiment,
         report: &mut StepReport,
-    ) -> Result<Self, String>;
-
-    /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
-    /// message and leaves the model unchanged.
-    fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
+    ) -> Result<Self, String> {
+        let mut model = Self::configure(vars, experiment)?;
+        model.running_mut().start(vars, report)?;
+        Ok(model)
+    }
 
     /// Advances to `t_end` with the inputs in `vars` held constant.
     fn do_step(
@@ -104,16 +117,24 @@ pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
         vars: &Self::Vars,
         t_end: f64,
         report: &mut StepReport,
-    ) -> Result<(), String>;
+    ) -> Result<(), String> {
+        self.running_mut().do_step(vars, t_end, report)
+    }
 
     /// Current time of the model.
-    fn time(&self) -> f64;
+    fn time(&self) -> f64 {
+        self.running().time()
+    }
 
     /// Writes every output into `vars`.
-    fn write_outputs(&self, vars: &mut Self::Vars);
+    fn write_outputs(&self, vars: &mut Self::Vars) {
+        self.running().write_outputs(vars);
+    }
 
     /// Integrator statistics (accepted, rejected steps) for `logAll`.
-    fn statistics(&self) -> (u64, u64);
+    fn statistics(&self) -> (u64, u64) {
+        self.running().statistics()
+    }
 }
 
 /// The FMI calls on an instance, with C arguments already turned into Rust values.

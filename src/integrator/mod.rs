@@ -248,34 +248,6 @@ pub struct Simulation<S, const N: usize> {
     pub solver: Dopri5<N>,
 }
 
-impl<S: Hybrid<N>, const N: usize> Simulation<S, N> {
-    /// Decides the mode at the start ([`decide_mode`]); its changes are recorded in `report`.
-    pub fn start(&mut self, report: &mut StepReport) -> Result<(), String> {
-        report.clear();
-        decide_mode(&mut self.sys, self.t, &mut self.x, report).map_err(|e| e.message)?;
-        Ok(())
-    }
-
-    /// Integrates to `t_end` ([`advance`]). Restart the solver first when the system's inputs
-    /// or parameters changed.
-    pub fn step_to(&mut self, t_end: f64, report: &mut StepReport) -> Result<(), String> {
-        advance(
-            &mut self.sys,
-            &mut self.solver,
-            &mut self.t,
-            &mut self.x,
-            t_end,
-            report,
-        )
-        .map_err(|e| e.message)
-    }
-
-    /// Accepted and rejected integrator steps so far.
-    pub fn statistics(&self) -> (u64, u64) {
-        (self.solver.accepted, self.solver.rejected)
-    }
-}
-
 fn guard<S: Hybrid<N>, const N: usize>(
     sys: &mut S,
     t: f64,

@@ -10,9 +10,7 @@
 //! iteration (`Clutch::next_mode`), at the start of a step and at located events.
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::{
-    self, Dopri5, Hybrid, Indicators, Rhs, Simulation, StepReport, Transition,
-};
+use crate::integrator::{self, Dopri5, Hybrid, Indicators, Rhs, Simulation, Transition};
 use crate::model_description::{DefaultExperiment, Description, ModelInfo};
 use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
@@ -25,6 +23,7 @@ use crate::variables::{Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::friction_clutch::{self, FrictionClutch};
+use super::running::{Running, System};
 use super::shared::{self, *};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -584,31 +583,6 @@ impl Clutch {
     fn required_torque(&self) -> f64 {
         self.p.shafts.required_torque(self.u.tau_b, self.u.tau_f)
     }
-
-    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut ConeVariables) {
-        let q = self.quantities(t, x);
-        let locked = self.mode.clutch == ClutchMode::Locked;
-        v.w_B = x[W_B];
-        v.w_F = x[W_F];
-        v.phi_B = x[PHI_B];
-        v.phi_F = x[PHI_F];
-        v.w = q.w;
-        v.tau = q.tau;
-        v.tau_K = q.tau_k;
-        v.tau_S = q.tau_s;
-        v.F_N = q.f_n;
-        v.mode = self.mode.clutch.output();
-        v.locked = locked;
-        v.engaged = q.engaged;
-        v.P_loss = if locked {
-            0.0
-        } else {
-            (q.w * q.tau_k).abs() + self.p.c_visc * q.w * q.w
-        };
-        v.E_loss = x[E_LOSS];
-        v.T = x[TEMP];
-        v.X = self.p.linkage.map_or(0.0, |l| l.dir * q.x_e);
-    }
 }
 
 impl Rhs<NX> for Clutch {
@@ -833,6 +807,55 @@ impl Clutch {
     }
 }
 
+impl System<NX> for Clutch {
+    type Vars = ConeVariables;
+
+    fn inputs(v: &ConeVariables) -> Inputs {
+        Inputs::new(v)
+    }
+
+    /// The discrete state at the start follows from the parameters and inputs: the linkage
+    /// contact, threshold and table regions silently, then the friction mode through the event
+    /// iteration (a Locked start that cannot hold unlocks at once; an Unlocked start at zero
+    /// slip may lock), which is logged.
+    fn prepare(&mut self, t: f64, x: &[f64; NX], v: &ConeVariables) -> Result<(), String> {
+        for _ in 0..4 {
+            let change = self.next_discrete(t, x);
+            if change.map_err(|e| e.message)?.is_none() {
+                break;
+            }
+        }
+        let x_e0 = self.p.linkage.map_or(0.0, |l| l.dir * v.delta_p_start);
+        self.restart_linkage(t, x_e0);
+        Ok(())
+    }
+
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut ConeVariables) {
+        let q = self.quantities(t, x);
+        let locked = self.mode.clutch == ClutchMode::Locked;
+        v.w_B = x[W_B];
+        v.w_F = x[W_F];
+        v.phi_B = x[PHI_B];
+        v.phi_F = x[PHI_F];
+        v.w = q.w;
+        v.tau = q.tau;
+        v.tau_K = q.tau_k;
+        v.tau_S = q.tau_s;
+        v.F_N = q.f_n;
+        v.mode = self.mode.clutch.output();
+        v.locked = locked;
+        v.engaged = q.engaged;
+        v.P_loss = if locked {
+            0.0
+        } else {
+            (q.w * q.tau_k).abs() + self.p.c_visc * q.w * q.w
+        };
+        v.E_loss = x[E_LOSS];
+        v.T = x[TEMP];
+        v.X = self.p.linkage.map_or(0.0, |l| l.dir * q.x_e);
+    }
+}
+
 /// A running Cone Clutch: the hybrid system, time, state and integrator. Plain data.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cone {
@@ -846,11 +869,7 @@ impl Model for Cone {
         &DESCRIPTION
     }
 
-    fn initialize(
-        v: &ConeVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<Cone, String> {
+    fn configure(v: &ConeVariables, experiment: &Experiment) -> Result<Cone, String> {
         let p = Params::new(v)?;
         let locked = v.initial_state == 2;
         if locked && v.w_B_start != v.w_F_start {
@@ -872,7 +891,7 @@ impl Model for Cone {
         let (w_tol, e_tol) = shaft_tolerances(rtol, v.w_B_start, v.w_F_start, v.J_B + v.J_F);
         let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * v.temperature_start];
         let in_norm = [false, false, true, true, true, p.thermal.is_some()];
-        let mut sim = Simulation {
+        let sim = Simulation {
             sys: Clutch {
                 p,
                 u: Inputs::new(v),
@@ -890,18 +909,6 @@ impl Model for Cone {
             x: [0.0, 0.0, v.w_B_start, v.w_F_start, 0.0, v.temperature_start],
             solver: Dopri5::new(rtol, atol, in_norm),
         };
-        // The discrete state at the start follows from the parameters and inputs: the linkage
-        // contact, threshold and table regions silently, then the friction mode through the
-        // event iteration (a Locked start that cannot hold unlocks at once; an Unlocked start
-        // at zero slip may lock), which is logged.
-        for _ in 0..4 {
-            let change = sim.sys.next_discrete(sim.t, &sim.x);
-            if change.map_err(|e| e.message)?.is_none() {
-                break;
-            }
-        }
-        sim.sys.restart_linkage(sim.t, x_e0);
-        sim.start(report)?;
         Ok(Cone { sim })
     }
 
@@ -911,25 +918,12 @@ impl Model for Cone {
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        v: &ConeVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
+    fn running(&self) -> &dyn Running<ConeVariables> {
+        &self.sim
     }
 
-    fn time(&self) -> f64 {
-        self.sim.t
-    }
-
-    fn write_outputs(&self, v: &mut ConeVariables) {
-        self.sim.sys.write_outputs(self.sim.t, &self.sim.x, v);
-    }
-
-    fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
+    fn running_mut(&mut self) -> &mut dyn Running<ConeVariables> {
+        &mut self.sim
     }
 }
 

@@ -5,6 +5,7 @@ pub mod dog;
 pub mod friction_clutch;
 #[cfg(any(test, feature = "panic-test"))]
 pub mod panicky;
+pub mod running;
 
 /// The message of the panic that a `panic-test` build provokes (`panicky.rs`): found in a
 /// library, it marks a test build, which the packer refuses.

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::PANIC_TEST_MESSAGE;
 use super::cone::{Cone, ConeVariables};
+use super::running::Running;
 use crate::instance::{Experiment, Model};
 use crate::integrator::StepReport;
 use crate::model_description::Description;
@@ -27,27 +28,20 @@ impl Model for Panicky {
     fn description() -> &'static Description<ConeVariables> {
         Cone::description()
     }
-    fn initialize(
-        v: &ConeVariables,
-        e: &Experiment,
-        r: &mut StepReport,
-    ) -> Result<Panicky, String> {
-        Cone::initialize(v, e, r).map(Panicky)
+    fn configure(v: &ConeVariables, e: &Experiment) -> Result<Panicky, String> {
+        Cone::configure(v, e).map(Panicky)
     }
     fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {
         self.0.retune(v)
     }
+    fn running(&self) -> &dyn Running<ConeVariables> {
+        self.0.running()
+    }
+    fn running_mut(&mut self) -> &mut dyn Running<ConeVariables> {
+        self.0.running_mut()
+    }
     fn do_step(&mut self, v: &ConeVariables, t_end: f64, r: &mut StepReport) -> Result<(), String> {
         assert!(v.tau_B != TRIGGER, "{PANIC_TEST_MESSAGE}");
         self.0.do_step(v, t_end, r)
-    }
-    fn time(&self) -> f64 {
-        self.0.time()
-    }
-    fn write_outputs(&self, v: &mut ConeVariables) {
-        self.0.write_outputs(v)
-    }
-    fn statistics(&self) -> (u64, u64) {
-        self.0.statistics()
     }
 }

@@ -1,7 +1,7 @@
 //! What both clutch models share at the interface: the enumeration types of `interface.md`
 //! and the parameter checks whose messages name the parameter, its value and the rule.
 
-use crate::integrator::{Hybrid, Simulation, StepReport};
+use crate::integrator::Hybrid;
 use crate::physics::table::{Extrapolation, Interpolation};
 use crate::variables::{EnumType, Num};
 
@@ -218,24 +218,6 @@ pub trait HeldInputs<const N: usize>: Hybrid<N> {
     fn restart_linkage(&mut self, t: f64, x_e: f64) {
         let _ = (t, x_e);
     }
-}
-
-/// Advances `sim` to `t_end` with the inputs `u` of this step. New inputs change the
-/// right-hand side: the integrator's stored derivative is stale, and the linkage's trajectory
-/// starts anew from where the old one has taken it.
-pub fn step_held<S: HeldInputs<N>, const N: usize>(
-    sim: &mut Simulation<S, N>,
-    u: S::Inputs,
-    t_end: f64,
-    report: &mut StepReport,
-) -> Result<(), String> {
-    if *sim.sys.held() != u {
-        let x_e = sim.sys.x_e(sim.t);
-        *sim.sys.held() = u;
-        sim.sys.restart_linkage(sim.t, x_e);
-        sim.solver.restart();
-    }
-    sim.step_to(t_end, report)
 }
 
 #[cfg(test)]

@@ -15,9 +15,7 @@
 //! stops use `k_hard_stop` and `c_hard_stop`.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, StepReport, Transition,
-};
+use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
@@ -29,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::models::friction_clutch::{self, FrictionClutch};
+use crate::models::running::System;
 use crate::models::shared::{self, *};
 
 const PHI_R: usize = 0;
@@ -113,7 +112,7 @@ impl Params {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     x_s: f64,
@@ -202,7 +201,7 @@ struct Mode {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Clutch {
+pub(super) struct Clutch {
     p: Params,
     u: Inputs,
     mode: Mode,
@@ -490,81 +489,73 @@ impl Hybrid<NX> for Clutch {
 }
 
 /// A running friction clutch approximation. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Approximation {
-    sim: Simulation<Clutch, NX>,
+pub(super) type Approximation = Simulation<Clutch, NX>;
+
+/// The friction clutch approximation with its parameters checked, at the start, before any
+/// decision.
+pub(super) fn configure(
+    v: &DogVariables,
+    experiment: &Experiment,
+) -> Result<Approximation, String> {
+    let p = Params::new(v)?;
+    let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
+    let (w_r, w_h) = start_speeds(v, locked)?;
+    let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
+    let temperature = positive("temperature_start", v.temperature_start)?;
+    let thermal = matches!(p.max_torque, MaxTorque::Thermal { .. });
+    let rtol = experiment.tolerance;
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temperature];
+    let x_e0 = p.geometry.dir * v.delta_p_start;
+    Ok(Simulation {
+        sys: Clutch {
+            p,
+            u: Inputs::new(v),
+            mode: Mode {
+                clutch: if locked {
+                    ClutchMode::Locked
+                } else {
+                    ClutchMode::slipping(w_h - w_r)
+                },
+                in_band: locked || (w_h - w_r).abs() <= v.w_tol,
+                lever: Lever::Clear,
+                seg_t: 0,
+                stop: None,
+                blocked: false,
+                before_teeth: true,
+                side: 1.0,
+            },
+            linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
+        },
+        t: experiment.start_time,
+        x: [0.0, phi_h, w_r, w_h, 0.0, temperature],
+        solver: Dopri5::new(rtol, atol, [false, false, true, true, true, thermal]),
+    })
 }
 
-impl Approximation {
-    pub fn new(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<Approximation, String> {
-        let p = Params::new(v)?;
-        let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
-        let (w_r, w_h) = start_speeds(v, locked)?;
-        let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
-        let temperature = positive("temperature_start", v.temperature_start)?;
-        let thermal = matches!(p.max_torque, MaxTorque::Thermal { .. });
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-        let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temperature];
-        let x_e0 = p.geometry.dir * v.delta_p_start;
-        let mut sim = Simulation {
-            sys: Clutch {
-                p,
-                u: Inputs::new(v),
-                mode: Mode {
-                    clutch: if locked {
-                        ClutchMode::Locked
-                    } else {
-                        ClutchMode::slipping(w_h - w_r)
-                    },
-                    in_band: locked || (w_h - w_r).abs() <= v.w_tol,
-                    lever: Lever::Clear,
-                    seg_t: 0,
-                    stop: None,
-                    blocked: false,
-                    before_teeth: true,
-                    side: 1.0,
-                },
-                linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
-            },
-            t: experiment.start_time,
-            x: [0.0, phi_h, w_r, w_h, 0.0, temperature],
-            solver: Dopri5::new(rtol, atol, [false, false, true, true, true, thermal]),
-        };
-        // The lever, linkage and table state follow from the start silently; the friction
-        // mode through the logged event iteration.
+impl System<NX> for Clutch {
+    type Vars = DogVariables;
+
+    fn inputs(v: &DogVariables) -> Inputs {
+        Inputs::new(v)
+    }
+
+    /// The lever, linkage and table state follow from the start silently; the friction mode
+    /// through the logged event iteration.
+    fn prepare(&mut self, t: f64, x: &[f64; NX], v: &DogVariables) -> Result<(), String> {
         for _ in 0..6 {
-            let change = sim.sys.next_discrete(sim.t, &sim.x);
+            let change = self.next_discrete(t, x);
             if change.map_err(|e| e.message)?.is_none() {
                 break;
             }
         }
-        sim.sys.restart_linkage(sim.t, x_e0);
-        sim.start(report)?;
-        Ok(Approximation { sim })
+        self.restart_linkage(t, self.p.geometry.dir * v.delta_p_start);
+        Ok(())
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
-    }
-
-    pub fn time(&self) -> f64 {
-        self.sim.t
-    }
-
-    pub fn write_outputs(&self, v: &mut DogVariables) {
-        let (c, x) = (&self.sim.sys, &self.sim.x);
-        let q = c.quantities(self.sim.t, x);
-        let locked = c.mode.clutch == ClutchMode::Locked;
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
+        let q = self.quantities(t, x);
+        let locked = self.mode.clutch == ClutchMode::Locked;
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
@@ -572,20 +563,16 @@ impl Approximation {
         v.w = q.w;
         v.dphi = x[PHI_H] - x[PHI_R];
         v.tau = q.tau;
-        v.X = c.p.geometry.dir * q.x_e;
+        v.X = self.p.geometry.dir * q.x_e;
         v.engaged = q.tau_max > 0.0;
         v.locked = locked;
-        v.mode = c.mode.clutch.output();
+        v.mode = self.mode.clutch.output();
         // dog.md section 3: the tooth contact force f T_max / r; with the conserving port
         // plus the force of the stop the linkage rests against **[decision]**.
-        v.F_linkage = q.tau_max / c.p.teeth_mean_radius + q.f_stop;
+        v.F_linkage = q.tau_max / self.p.teeth_mean_radius + q.f_stop;
         v.P_loss = if locked { 0.0 } else { (q.w * q.tau_max).abs() };
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-    }
-
-    pub fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
     }
 }
 

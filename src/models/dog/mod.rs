@@ -15,7 +15,6 @@ mod port;
 pub mod two_mode;
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::StepReport;
 use crate::model_description::{DefaultExperiment, Description, ModelInfo};
 use crate::model_variables;
 use crate::physics::shafts::Shafts;
@@ -23,6 +22,7 @@ use crate::variables::units::*;
 use crate::variables::{EnumType, Meta, Num};
 use serde::{Deserialize, Serialize};
 
+use super::running::Running;
 use super::shared::{self, *};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -280,9 +280,12 @@ impl Geometry {
 
 /// The running model, one variant per torque transmission model. Plain data (the variants
 /// differ in size, and boxing them would put the model state on the heap).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Dog(Transmission);
+
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Dog {
+enum Transmission {
     TwoMode(two_mode::TwoMode),
     Approximation(approximation::Approximation),
     Backlash(backlash::DynamicBacklash),
@@ -296,25 +299,18 @@ impl Model for Dog {
         &DESCRIPTION
     }
 
-    fn initialize(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<Dog, String> {
-        match shared::item(
+    fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dog, String> {
+        let model = match shared::item(
             "torque_transmission_model",
             &TORQUE_TRANSMISSION_MODEL,
             v.torque_transmission_model,
         )? {
-            0 => Ok(Dog::TwoMode(two_mode::TwoMode::new(v, experiment, report)?)),
-            1 => Ok(Dog::Approximation(approximation::Approximation::new(
-                v, experiment, report,
-            )?)),
-            2 => Ok(Dog::Backlash(backlash::DynamicBacklash::new(
-                v, experiment, report,
-            )?)),
-            _ => Ok(Dog::Modal(modal::DynamicModal::new(v, experiment, report)?)),
-        }
+            0 => Transmission::TwoMode(two_mode::configure(v, experiment)?),
+            1 => Transmission::Approximation(approximation::configure(v, experiment)?),
+            2 => Transmission::Backlash(backlash::DynamicBacklash::configure(v, experiment)?),
+            _ => Transmission::Modal(modal::configure(v, experiment)?),
+        };
+        Ok(Dog(model))
     }
 
     fn retune(&mut self, _v: &DogVariables) -> Result<(), String> {
@@ -322,44 +318,21 @@ impl Model for Dog {
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        match self {
-            Dog::TwoMode(m) => m.do_step(v, t_end, report),
-            Dog::Approximation(m) => m.do_step(v, t_end, report),
-            Dog::Backlash(m) => m.do_step(v, t_end, report),
-            Dog::Modal(m) => m.do_step(v, t_end, report),
+    fn running(&self) -> &dyn Running<DogVariables> {
+        match &self.0 {
+            Transmission::TwoMode(m) => m,
+            Transmission::Approximation(m) => m,
+            Transmission::Backlash(m) => m,
+            Transmission::Modal(m) => m,
         }
     }
 
-    fn time(&self) -> f64 {
-        match self {
-            Dog::TwoMode(m) => m.time(),
-            Dog::Approximation(m) => m.time(),
-            Dog::Backlash(m) => m.time(),
-            Dog::Modal(m) => m.time(),
-        }
-    }
-
-    fn write_outputs(&self, v: &mut DogVariables) {
-        match self {
-            Dog::TwoMode(m) => m.write_outputs(v),
-            Dog::Approximation(m) => m.write_outputs(v),
-            Dog::Backlash(m) => m.write_outputs(v),
-            Dog::Modal(m) => m.write_outputs(v),
-        }
-    }
-
-    fn statistics(&self) -> (u64, u64) {
-        match self {
-            Dog::TwoMode(m) => m.statistics(),
-            Dog::Approximation(m) => m.statistics(),
-            Dog::Backlash(m) => m.statistics(),
-            Dog::Modal(m) => m.statistics(),
+    fn running_mut(&mut self) -> &mut dyn Running<DogVariables> {
+        match &mut self.0 {
+            Transmission::TwoMode(m) => m,
+            Transmission::Approximation(m) => m,
+            Transmission::Backlash(m) => m,
+            Transmission::Modal(m) => m,
         }
     }
 }

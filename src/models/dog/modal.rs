@@ -22,15 +22,14 @@
 //! linkage's own friction is not part of them.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, StepReport, Transition,
-};
+use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, shafts, start_speeds};
+use crate::models::running::System;
 use crate::models::shared::*;
 
 const PHI_R: usize = 0;
@@ -106,7 +105,7 @@ impl Params {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     f_s: f64,
@@ -167,7 +166,7 @@ struct Mode {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Clutch {
+pub(super) struct Clutch {
     p: Params,
     u: Inputs,
     mode: Mode,
@@ -421,83 +420,69 @@ impl Hybrid<NX> for Clutch {
 }
 
 /// A running dynamic modal Dog Clutch. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DynamicModal {
-    sim: Simulation<Clutch, NX>,
+pub(super) type DynamicModal = Simulation<Clutch, NX>;
+
+/// The dynamic modal clutch with its parameters checked, at the start, before any decision.
+pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<DynamicModal, String> {
+    let p = Params::new(v)?;
+    let (w_r, w_h) = start_speeds(v, false)?;
+    let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
+    let rtol = experiment.tolerance;
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    let x_e0 = p.geometry.dir * v.delta_p_start;
+    Ok(Simulation {
+        sys: Clutch {
+            p,
+            u: Inputs::new(v),
+            mode: Mode {
+                phase: Phase::Disengaged,
+                slow: (w_h - w_r).abs() < p.w_threshold,
+                side: 1.0,
+                stop: None,
+                before_teeth: x_e0 < p.geometry.g,
+            },
+            linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
+        },
+        t: experiment.start_time,
+        x: [0.0, phi_h, w_r, w_h, 0.0],
+        solver: Dopri5::new(
+            rtol,
+            [0.0, 0.0, w_tol, w_tol, e_tol],
+            [false, false, true, true, true],
+        ),
+    })
 }
 
-impl DynamicModal {
-    pub fn new(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<DynamicModal, String> {
-        let p = Params::new(v)?;
-        let (w_r, w_h) = start_speeds(v, false)?;
-        let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-        let x_e0 = p.geometry.dir * v.delta_p_start;
-        let mut sim = Simulation {
-            sys: Clutch {
-                p,
-                u: Inputs::new(v),
-                mode: Mode {
-                    phase: Phase::Disengaged,
-                    slow: (w_h - w_r).abs() < p.w_threshold,
-                    side: 1.0,
-                    stop: None,
-                    before_teeth: x_e0 < p.geometry.g,
-                },
-                linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
-            },
-            t: experiment.start_time,
-            x: [0.0, phi_h, w_r, w_h, 0.0],
-            solver: Dopri5::new(
-                rtol,
-                [0.0, 0.0, w_tol, w_tol, e_tol],
-                [false, false, true, true, true],
-            ),
-        };
-        sim.sys.restart_linkage(sim.t, x_e0);
-        sim.start(report)?;
-        Ok(DynamicModal { sim })
+impl System<NX> for Clutch {
+    type Vars = DogVariables;
+
+    fn inputs(v: &DogVariables) -> Inputs {
+        Inputs::new(v)
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
+    /// The linkage's trajectory from its start position; the mode through the logged event
+    /// iteration.
+    fn prepare(&mut self, t: f64, _x: &[f64; NX], v: &DogVariables) -> Result<(), String> {
+        self.restart_linkage(t, self.p.geometry.dir * v.delta_p_start);
+        Ok(())
     }
 
-    pub fn time(&self) -> f64 {
-        self.sim.t
-    }
-
-    pub fn write_outputs(&self, v: &mut DogVariables) {
-        let (c, x, t) = (&self.sim.sys, &self.sim.x, self.sim.t);
-        let engaged = c.mode.phase == Phase::Engaged;
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
+        let engaged = self.mode.phase == Phase::Engaged;
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
         v.phi_H = x[PHI_H];
         v.w = x[W_H] - x[W_R];
         v.dphi = x[PHI_H] - x[PHI_R];
-        v.tau = if engaged { c.required_torque() } else { 0.0 };
-        v.X = c.p.geometry.dir * c.x_e(t);
+        v.tau = if engaged { self.required_torque() } else { 0.0 };
+        v.X = self.p.geometry.dir * self.x_e(t);
         v.engaged = engaged;
         v.locked = engaged;
-        v.mode = c.mode.phase.number();
-        v.F_linkage = c.stop_force(t);
+        v.mode = self.mode.phase.number();
+        v.F_linkage = self.stop_force(t);
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
         v.T = v.temperature_start;
-    }
-
-    pub fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
     }
 }

@@ -8,14 +8,13 @@
 //! conserving angular momentum; the impact loss goes to `E_loss`.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, StepReport, Transition,
-};
+use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::shafts::Shafts;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, TWO_MODE_SHIFT_LINKAGE_MODEL, shafts, start_speeds};
-use crate::models::shared::{self, HeldInputs, finite, positive, shaft_tolerances, step_held};
+use crate::models::running::System;
+use crate::models::shared::{self, HeldInputs, finite, positive, shaft_tolerances};
 
 const PHI_R: usize = 0;
 const PHI_H: usize = 1;
@@ -68,7 +67,7 @@ impl Params {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     s: f64,
@@ -88,7 +87,7 @@ impl Inputs {
 
 /// The clutch as a hybrid system: its discrete state is whether the teeth are engaged.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Clutch {
+pub(super) struct Clutch {
     p: Params,
     u: Inputs,
     engaged: bool,
@@ -171,78 +170,62 @@ impl Hybrid<NX> for Clutch {
 }
 
 /// A running two-mode Dog Clutch. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TwoMode {
-    sim: Simulation<Clutch, NX>,
+pub(super) type TwoMode = Simulation<Clutch, NX>;
+
+/// The two-mode clutch with its parameters checked, at the start, before any decision.
+pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<TwoMode, String> {
+    let p = Params::new(v)?;
+    let (w_r, w_h) = start_speeds(v, false)?;
+    let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
+    let rtol = experiment.tolerance;
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    Ok(Simulation {
+        sys: Clutch {
+            p,
+            u: Inputs::new(v),
+            engaged: false,
+            side: 1.0,
+        },
+        t: experiment.start_time,
+        x: [0.0, phi_h, w_r, w_h, 0.0],
+        solver: Dopri5::new(
+            rtol,
+            [0.0, 0.0, w_tol, w_tol, e_tol],
+            [false, false, true, true, true],
+        ),
+    })
 }
 
-impl TwoMode {
-    pub fn new(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<TwoMode, String> {
-        let p = Params::new(v)?;
-        let (w_r, w_h) = start_speeds(v, false)?;
-        let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-        let mut sim = Simulation {
-            sys: Clutch {
-                p,
-                u: Inputs::new(v),
-                engaged: false,
-                side: 1.0,
-            },
-            t: experiment.start_time,
-            x: [0.0, phi_h, w_r, w_h, 0.0],
-            solver: Dopri5::new(
-                rtol,
-                [0.0, 0.0, w_tol, w_tol, e_tol],
-                [false, false, true, true, true],
-            ),
-        };
-        sim.start(report)?;
-        Ok(TwoMode { sim })
+impl System<NX> for Clutch {
+    type Vars = DogVariables;
+
+    fn inputs(v: &DogVariables) -> Inputs {
+        Inputs::new(v)
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
-    }
-
-    pub fn time(&self) -> f64 {
-        self.sim.t
-    }
-
-    pub fn write_outputs(&self, v: &mut DogVariables) {
-        let (c, x) = (&self.sim.sys, &self.sim.x);
+    fn write_outputs(&self, _t: f64, x: &[f64; NX], v: &mut DogVariables) {
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
         v.phi_H = x[PHI_H];
         v.w = x[W_H] - x[W_R];
         v.dphi = x[PHI_H] - x[PHI_R];
-        v.tau = if c.engaged { c.required_torque() } else { 0.0 };
-        v.X = match c.p.command {
-            Command::Logic if c.engaged => c.p.full_engagement,
-            Command::Logic => 0.0,
-            Command::Position(_) => c.u.x_s,
+        v.tau = if self.engaged {
+            self.required_torque()
+        } else {
+            0.0
         };
-        v.engaged = c.engaged;
-        v.locked = c.engaged;
-        v.mode = i32::from(c.engaged);
+        v.X = match self.p.command {
+            Command::Logic if self.engaged => self.p.full_engagement,
+            Command::Logic => 0.0,
+            Command::Position(_) => self.u.x_s,
+        };
+        v.engaged = self.engaged;
+        v.locked = self.engaged;
+        v.mode = i32::from(self.engaged);
         v.F_linkage = 0.0;
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
-        v.T = c.p.temperature_start;
-    }
-
-    pub fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
+        v.T = self.p.temperature_start;
     }
 }

@@ -50,6 +50,7 @@ use crate::variables::Num;
 
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
+use crate::models::running::Running;
 use crate::models::shared::{self, *};
 
 /// Passes of the decision at one instant (each changes one part of the discrete state).
@@ -288,10 +289,10 @@ pub struct DynamicBacklash {
 }
 
 impl DynamicBacklash {
-    pub fn new(
+    /// The backlash model with its parameters checked, at the start, before any decision.
+    pub(super) fn configure(
         v: &DogVariables,
         experiment: &Experiment,
-        report: &mut StepReport,
     ) -> Result<DynamicBacklash, String> {
         let p = Params::new(v)?;
         let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
@@ -339,7 +340,7 @@ impl DynamicBacklash {
             Mode::Disengaged
         };
         let rtol = experiment.tolerance;
-        let mut m = DynamicBacklash {
+        let m = DynamicBacklash {
             p,
             u: Inputs::new(v),
             mode,
@@ -363,8 +364,6 @@ impl DynamicBacklash {
                 e_loss: 0.0,
             },
         };
-        report.clear();
-        m.decide(report);
         Ok(m)
     }
 
@@ -584,44 +583,6 @@ impl DynamicBacklash {
         })
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        report.clear();
-        self.u = Inputs::new(v);
-        self.redecide_regime();
-        self.decide(report);
-        let (a, a_c) = self.accelerations();
-        let mut pieces = 0;
-        while self.t < t_end {
-            pieces += 1;
-            if pieces > MAX_PIECES {
-                return Err(format!(
-                    "at t = {}: more than {MAX_PIECES} pieces of motion within one step to \
-                     t = {t_end} (the teeth passing by, the linkage's contacts): the \
-                     communication step is far too long; use shorter steps",
-                    Num(self.t),
-                    t_end = Num(t_end)
-                ));
-            }
-            let left = t_end - self.t;
-            let h = match self.mode {
-                Mode::Engaged { .. } => self.step_latched(left, a, report)?,
-                _ => self.step_unlatched(left, a),
-            };
-            // The centre of mass has no events: it is advanced over each piece as it comes.
-            let s = &mut self.s;
-            s.phi_c += h * (s.w_c + 0.5 * a_c * h);
-            s.w_c += a_c * h;
-            self.t = if h >= left { t_end } else { self.t + h };
-            self.decide(report);
-        }
-        Ok(())
-    }
-
     /// Advances the latched teeth by the exact contact law, and the conserving-port linkage
     /// with them, up to `left` or to the instant the teeth are pulled out of the gap. Returns
     /// the time advanced.
@@ -727,12 +688,60 @@ impl DynamicBacklash {
         }
         ind
     }
+}
 
-    pub fn time(&self) -> f64 {
+/// The backlash model's own event loop behind the stepping of every model.
+impl Running<DogVariables> for DynamicBacklash {
+    /// Decides the discrete state at the start time.
+    fn start(&mut self, _v: &DogVariables, report: &mut StepReport) -> Result<(), String> {
+        report.clear();
+        self.decide(report);
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        v: &DogVariables,
+        t_end: f64,
+        report: &mut StepReport,
+    ) -> Result<(), String> {
+        report.clear();
+        self.u = Inputs::new(v);
+        self.redecide_regime();
+        self.decide(report);
+        let (a, a_c) = self.accelerations();
+        let mut pieces = 0;
+        while self.t < t_end {
+            pieces += 1;
+            if pieces > MAX_PIECES {
+                return Err(format!(
+                    "at t = {}: more than {MAX_PIECES} pieces of motion within one step to \
+                     t = {t_end} (the teeth passing by, the linkage's contacts): the \
+                     communication step is far too long; use shorter steps",
+                    Num(self.t),
+                    t_end = Num(t_end)
+                ));
+            }
+            let left = t_end - self.t;
+            let h = match self.mode {
+                Mode::Engaged { .. } => self.step_latched(left, a, report)?,
+                _ => self.step_unlatched(left, a),
+            };
+            // The centre of mass has no events: it is advanced over each piece as it comes.
+            let s = &mut self.s;
+            s.phi_c += h * (s.w_c + 0.5 * a_c * h);
+            s.w_c += a_c * h;
+            self.t = if h >= left { t_end } else { self.t + h };
+            self.decide(report);
+        }
+        Ok(())
+    }
+
+    fn time(&self) -> f64 {
         self.t
     }
 
-    pub fn write_outputs(&self, v: &mut DogVariables) {
+    fn write_outputs(&self, v: &mut DogVariables) {
         let (j_r, j_h) = (self.p.shafts.j_base, self.p.shafts.j_follower);
         let j = j_r + j_h;
         let (dphi, tau) = (self.dphi(), self.torque());
@@ -785,7 +794,7 @@ impl DynamicBacklash {
     }
 
     /// The shafts need no numerical integrator; the latched linkage's integrator steps.
-    pub fn statistics(&self) -> (u64, u64) {
+    fn statistics(&self) -> (u64, u64) {
         (self.link.solver.accepted, self.link.solver.rejected)
     }
 }
