@@ -5,6 +5,9 @@
 //! functions (handles, NULL arguments), `tests/python/test_fmu_state.py` a state carried from
 //! one process to another.
 
+#[path = "support/forged.rs"]
+mod forged;
+
 use clutch_fmu::fmi::logger::Logger;
 use clutch_fmu::instance::lifecycle::Function;
 use clutch_fmu::instance::snapshot::{FORMAT_VERSION, MAGIC};
@@ -485,3 +488,104 @@ fn a_forged_state_with_a_valid_checksum_is_rejected_when_inconsistent() {
     // Unforged it is fine.
     assert!(instance.deserialize_state(&bytes).is_ok());
 }
+
+/// The reviewer's measurement (issue 14): real serialized states of the configurations of
+/// `support/forged.rs`, each payload byte in turn set to 11, 12, 0x80 and 0xFF with the CRC-32
+/// recomputed, then `fmi2DeSerializeFMUstate`, `fmi2SetFMUstate`, a few `fmi2DoStep` and every
+/// output read through the exported functions. No call may return `fmi2Fatal` (before the
+/// serialized form held the dynamic state only, 19 of 54872 did, panicking in the tables and
+/// linkages of the forged parameters); a rejected state is logged by the function. Four of the
+/// Dog's states make the test slow (a minute each in the debug profile): their inertia J_R or
+/// J_H forged to about 1e-255, a valid parameter, makes the contact oscillate so fast that the
+/// step fails only when its work is used up (`MAX_PIECES`).
+#[test]
+fn no_forged_state_reaches_fmi2_fatal() {
+    use forged::{CONFIGS, Fmu, Outcome};
+    log::set_logger(&ERRORS).expect("the only logger of this test process");
+    log::set_max_level(log::LevelFilter::Error);
+    let mut fatal = Vec::new();
+    let mut total = 0;
+    for config in CONFIGS {
+        let original = forged::serialized(config);
+        let (mut restored, mut rejected) = (0, 0);
+        let mut fmu = Fmu::new(config.which, ERRORS.target);
+        for at in forged::payload(config.which, &original) {
+            for value in [11, 12, 0x80, 0xFF] {
+                if original[at] == value {
+                    continue;
+                }
+                let mut bytes = original.clone();
+                bytes[at] = value;
+                forged::recompute_crc(&mut bytes);
+                total += 1;
+                let logged = ERRORS.count();
+                match forged::exercise(&fmu, &bytes) {
+                    Outcome::Restored => restored += 1,
+                    Outcome::Rejected => {
+                        rejected += 1;
+                        let last = ERRORS.last();
+                        assert!(
+                            ERRORS.count() > logged
+                                && last.starts_with("fmi2DeSerializeFMUstate: "),
+                            "{}: byte {at} = {value:#x} rejected without its message: {last:?}",
+                            config.name
+                        );
+                    }
+                    Outcome::Fatal(call) => {
+                        fatal.push(format!("{}: byte {at} = {value:#x}: {call}", config.name));
+                        fmu = Fmu::new(config.which, ERRORS.target);
+                    }
+                }
+            }
+        }
+        println!("{}: {restored} restored, {rejected} rejected", config.name);
+    }
+    assert!(total > 0);
+    assert!(
+        fatal.is_empty(),
+        "{} of {total} forged states reached fmi2Fatal:\n{}",
+        fatal.len(),
+        fatal.join("\n")
+    );
+}
+
+/// The error messages logged under one instance name.
+struct Errors {
+    target: &'static str,
+    messages: std::sync::Mutex<Vec<String>>,
+}
+
+impl Errors {
+    fn count(&self) -> usize {
+        self.messages.lock().unwrap().len()
+    }
+
+    fn last(&self) -> String {
+        self.messages
+            .lock()
+            .unwrap()
+            .last()
+            .cloned()
+            .unwrap_or_default()
+    }
+}
+
+impl log::Log for Errors {
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        m.target() == self.target
+    }
+
+    fn log(&self, r: &log::Record) {
+        if r.target() == self.target && r.level() == log::Level::Error {
+            let mut all = self.messages.lock().unwrap_or_else(|e| e.into_inner());
+            all.push(r.args().to_string());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+static ERRORS: Errors = Errors {
+    target: "forged",
+    messages: std::sync::Mutex::new(Vec::new()),
+};

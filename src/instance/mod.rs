@@ -61,6 +61,38 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// event location and energy bookkeeping become meaningless.
 const TOLERANCE_RANGE: (f64, f64) = (1e-12, 1e-2);
 
+impl Experiment {
+    /// Checks an experiment that did not come through `fmi2SetupExperiment` (a deserialized
+    /// FMU state's) against the rules that function enforces.
+    pub fn check(&self) -> Result<(), String> {
+        let (start, tol) = (self.start_time, self.tolerance);
+        if !start.is_finite() {
+            return Err(format!(
+                "startTime ({start}) must be a finite number",
+                start = Num(start)
+            ));
+        }
+        if let Some(stop) = self.stop_time
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(format!(
+                "stopTime ({stop}) must be finite and not before startTime ({start})",
+                stop = Num(stop),
+                start = Num(start)
+            ));
+        }
+        let (lo, hi) = TOLERANCE_RANGE;
+        if !(lo..=hi).contains(&tol) {
+            return Err(format!(
+                "tolerance ({tol}) must lie in [{lo:e}, {hi:e}], where fmi2SetupExperiment \
+                 clamps it",
+                tol = Num(tol)
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for Experiment {
     fn default() -> Self {
         Experiment {
@@ -78,7 +110,7 @@ pub fn same_time(a: f64, b: f64) -> bool {
 }
 
 /// A clutch model behind the generic instance.
-pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
+pub trait Model: Sized + Clone + Send + 'static {
     /// The model's variables (inputs, parameters, outputs), declared with
     /// [`crate::model_variables!`].
     type Vars: Default + Clone + Send + Serialize + DeserializeOwned + 'static;
@@ -681,38 +713,6 @@ impl<M: Model> Component for Instance<M> {
         let f = Function::DeSerializeFmuState;
         let s = snapshot::deserialize::<M>(bytes, &M::description().guid)
             .map_err(|m| self.fail(f, &format!("the serialized state is rejected: {m}")))?;
-        // A state that decodes must also be one this FMU can be in: a model exactly when
-        // initialized, at the state's time (the checksum guards against damage, not against
-        // a state forged with a valid checksum).
-        let consistent = match (s.state, &s.model) {
-            (State::Instantiated | State::InitializationMode, None) => true,
-            (State::StepComplete | State::Terminated, Some(m)) => {
-                m.time() == s.last_successful_time
-            }
-            // After a failed step the model may be anywhere in it.
-            (State::Error, _) => true,
-            _ => false,
-        };
-        if !consistent || !s.last_successful_time.is_finite() {
-            return Err(self.fail(
-                f,
-                &format!(
-                    "the serialized state is rejected: its life-cycle state {} does not match \
-                     its content (a state this FMU cannot be in)",
-                    s.state
-                ),
-            ));
-        }
-        // It must also describe a valid configuration: its parameters pass the checks of
-        // fmi2ExitInitializationMode.
-        if s.model.is_some()
-            && let Err(m) = M::initialize(&s.vars, &s.experiment, &mut StepReport::default())
-        {
-            return Err(self.fail(
-                f,
-                &format!("the serialized state is rejected: its parameters are invalid: {m}"),
-            ));
-        }
         Ok(Box::new(s))
     }
 }

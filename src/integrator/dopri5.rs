@@ -62,12 +62,10 @@ const FAC_MAX: f64 = 10.0;
 const MAX_ATTEMPTS: usize = 100_000;
 
 /// Dense output of the last accepted step: `x(t0 + theta h)` for `theta` in `[0, 1]`.
-#[serde_as]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dense<const N: usize> {
     pub t0: f64,
     pub h: f64,
-    #[serde_as(as = "[[_; N]; 5]")]
     r: [[f64; N]; 5],
 }
 
@@ -85,23 +83,19 @@ impl<const N: usize> Dense<N> {
 
 /// Integrator state: settings, step-size hint and the FSAL derivative. Plain data, so an FMU
 /// state is a copy.
-#[serde_as]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dopri5<const N: usize> {
     /// Relative tolerance.
     pub rtol: f64,
     /// Absolute tolerance per state.
-    #[serde_as(as = "[_; N]")]
     pub atol: [f64; N],
     /// Which states enter the error norm (absolute angles do not).
-    #[serde_as(as = "[_; N]")]
     pub in_norm: [bool; N],
     /// Step-size hint carried across calls and events; 0 = choose one.
     h: f64,
-    /// Previous error (PI controller memory).
+    /// Previous error (PI controller memory), in `[ERR_MIN, 1]` once a step was accepted.
     err_old: f64,
     /// Derivative at the current point, valid when `fsal` is true.
-    #[serde_as(as = "[_; N]")]
     k1: [f64; N],
     fsal: bool,
     dense: Dense<N>,
@@ -109,6 +103,29 @@ pub struct Dopri5<const N: usize> {
     pub accepted: u64,
     pub rejected: u64,
 }
+
+/// What the integrator carries from one call to the next, beyond its settings (which follow
+/// from the parameters): the part of an FMU state that is the integrator's. The dense output
+/// is not in it: every accepted step rewrites it before anything reads it.
+#[serde_as]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Memory<const N: usize> {
+    h: f64,
+    err_old: f64,
+    #[serde_as(as = "[_; N]")]
+    k1: [f64; N],
+    fsal: bool,
+    accepted: u64,
+    rejected: u64,
+}
+
+/// The largest step count a restored integrator may have: far beyond any run (2^62 steps at
+/// [`super::MAX_STEPS_PER_ADVANCE`] per communication step is 2^41 steps of the most
+/// demanding kind), and far enough from `u64::MAX` that counting on cannot overflow.
+const MAX_COUNT: u64 = 1 << 62;
+
+/// The smallest error the PI controller remembers (a step with a smaller error counts as this).
+const ERR_MIN: f64 = 1e-4;
 
 /// An accepted step.
 pub struct Accepted<const N: usize> {
@@ -123,7 +140,7 @@ impl<const N: usize> Dopri5<N> {
             atol,
             in_norm,
             h: 0.0,
-            err_old: 1e-4,
+            err_old: ERR_MIN,
             k1: [0.0; N],
             fsal: false,
             dense: Dense {
@@ -140,6 +157,61 @@ impl<const N: usize> Dopri5<N> {
     /// The step-size hint is kept.
     pub fn restart(&mut self) {
         self.fsal = false;
+    }
+
+    /// What the integrator carries between calls ([`Memory`]).
+    pub fn memory(&self) -> Memory<N> {
+        Memory {
+            h: self.h,
+            err_old: self.err_old,
+            k1: self.k1,
+            fsal: self.fsal,
+            accepted: self.accepted,
+            rejected: self.rejected,
+        }
+    }
+
+    /// Takes `memory` over after checking that an integrator can have it: a finite
+    /// non-negative step-size hint, a controller memory in `[1e-4, 1]`, a finite stored
+    /// derivative (where it is valid) and counts below 2^62.
+    pub fn install(&mut self, memory: &Memory<N>) -> Result<(), String> {
+        let Memory {
+            h,
+            err_old,
+            k1,
+            fsal,
+            accepted,
+            rejected,
+        } = *memory;
+        if !(h.is_finite() && h >= 0.0) {
+            return Err(format!(
+                "the integrator's step-size hint h ({h}) must be a finite number >= 0",
+                h = Num(h)
+            ));
+        }
+        if !(ERR_MIN..=1.0).contains(&err_old) {
+            return Err(format!(
+                "the integrator's controller memory err_old ({e}) must lie in [{ERR_MIN:e}, 1] \
+                 (the error of an accepted step, at least {ERR_MIN:e})",
+                e = Num(err_old)
+            ));
+        }
+        if fsal && let Some((i, d)) = k1.iter().enumerate().find(|(_, d)| !d.is_finite()) {
+            return Err(format!(
+                "the integrator's stored derivative k1[{i}] ({d}) must be a finite number",
+                d = Num(*d)
+            ));
+        }
+        for (name, count) in [("accepted", accepted), ("rejected", rejected)] {
+            if count > MAX_COUNT {
+                return Err(format!(
+                    "the integrator's count of {name} steps ({count}) must be at most 2^62"
+                ));
+            }
+        }
+        (self.h, self.err_old, self.k1, self.fsal) = (h, err_old, k1, fsal);
+        (self.accepted, self.rejected) = (accepted, rejected);
+        Ok(())
     }
 
     /// Dense output of the last accepted step.
@@ -237,7 +309,7 @@ impl<const N: usize> Dopri5<N> {
                 };
                 // A step shortened to land on t_end says nothing against the longer one.
                 self.h = if last { h_next.max(h) } else { h_next };
-                self.err_old = err.max(1e-4);
+                self.err_old = err.max(ERR_MIN);
                 self.dense = dense_from(t, h_try, x, &x_new, &self.k1, &k7, &stages);
                 self.k1 = k7;
                 self.accepted += 1;

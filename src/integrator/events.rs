@@ -12,10 +12,9 @@
 //! start is not armed (the model chose its mode knowing it), so an inconsistency cannot loop.
 
 use super::MAX_INDICATORS;
-use serde::{Deserialize, Serialize};
 
 /// Event indicator values at one instant; only the first `len` are in use.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Indicators {
     pub values: [f64; MAX_INDICATORS],
     pub len: usize,

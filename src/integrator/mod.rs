@@ -17,8 +17,6 @@
 //! lines.
 
 use crate::variables::Num;
-use serde::{Deserialize, Serialize};
-use serde_with::serde_as;
 
 pub mod dopri5;
 pub mod events;
@@ -238,12 +236,10 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
 
 /// A hybrid system with its time, state and integrator: what a model keeps between
 /// communication points. Plain data, so that a model state is a copy.
-#[serde_as]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Simulation<S, const N: usize> {
     pub sys: S,
     pub t: f64,
-    #[serde_as(as = "[_; N]")]
     pub x: [f64; N],
     pub solver: Dopri5<N>,
 }

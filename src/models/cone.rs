@@ -23,7 +23,7 @@ use crate::variables::{Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::friction_clutch::{self, FrictionClutch};
-use super::running::{Running, System};
+use super::running::{self, LinkageStart, Running, System};
 use super::shared::{self, *};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -188,7 +188,7 @@ const NX: usize = 6;
 // The 2-D table makes one variant large (about 2 kB); boxing it would put the model state on
 // the heap, and that state must stay plain data (copied for FMU states, no allocation).
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Coefficients {
     Fixed { mu_k: f64, mu_s: f64 },
     Velocity { mu_k: Table1, mu_s: f64 },
@@ -343,7 +343,7 @@ impl Coefficients {
 }
 
 /// The conserving-port shift linkage (cone.md section 7) in engaging coordinates.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct ShiftLinkage {
     /// `+1` (Positive) or `-1` (Negative): `x_e = dir * x`.
     dir: f64,
@@ -403,7 +403,7 @@ impl ShiftLinkage {
 }
 
 /// Validated parameters.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     r_eff: f64,
@@ -494,6 +494,17 @@ impl Inputs {
             q_h: v.Q_H,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("tau_B", self.tau_b),
+            ("tau_F", self.tau_f),
+            ("N", self.n),
+            ("F_S", self.f_s),
+            ("Q_H", self.q_h),
+        ]
+    }
 }
 
 /// The discrete state: everything the event iteration decides and the right-hand side holds
@@ -514,7 +525,7 @@ struct Mode {
 }
 
 /// The clutch as a hybrid system: parameters, inputs of the step, and the mode.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Clutch {
     p: Params,
     u: Inputs,
@@ -807,8 +818,47 @@ impl Clutch {
     }
 }
 
+/// The Cone's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Discrete {
+    u: Inputs,
+    mode: Mode,
+    linkage: LinkageStart,
+}
+
 impl System<NX> for Clutch {
     type Vars = ConeVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            mode: self.mode,
+            linkage: LinkageStart::of(&self.linkage_path),
+        }
+    }
+
+    /// The linkage contact must be a stop of this configuration's linkage, the table regions
+    /// regions of its tables.
+    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        let c = &self.p.coefficients;
+        running::stop(
+            "mode.stop",
+            d.mode.stop,
+            self.p.linkage.as_ref().map(|l| &l.linkage),
+        )?;
+        running::region(
+            "mode.seg_t",
+            d.mode.seg_t,
+            c.temperature_axis().map(|(a, _)| a),
+        )?;
+        running::region("mode.seg_w", d.mode.seg_w, c.speed_axis().map(|(a, _)| a))?;
+        let (t0, x_e0) = d.linkage.checked(t)?;
+        (self.u, self.mode) = (d.u, d.mode);
+        self.restart_linkage(t0, x_e0);
+        Ok(())
+    }
 
     fn inputs(v: &ConeVariables) -> Inputs {
         Inputs::new(v)
@@ -857,7 +907,7 @@ impl System<NX> for Clutch {
 }
 
 /// A running Cone Clutch: the hybrid system, time, state and integrator. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cone {
     sim: Simulation<Clutch, NX>,
 }

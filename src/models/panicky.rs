@@ -7,8 +7,6 @@
 //! it takes the Cone's place in [`super::instantiate`]. Such a library is for tests only
 //! (`scripts/build --panic-test`); the packed FMUs never hold one.
 
-use serde::{Deserialize, Serialize};
-
 use super::PANIC_TEST_MESSAGE;
 use super::cone::{Cone, ConeVariables};
 use super::running::Running;
@@ -20,7 +18,7 @@ use crate::model_description::Description;
 pub const TRIGGER: f64 = 13.0;
 
 /// The Cone, but a step with `tau_B = TRIGGER` panics inside the model.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone)]
 pub struct Panicky(Cone);
 
 impl Model for Panicky {

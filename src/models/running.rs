@@ -1,10 +1,29 @@
 //! The plumbing every model shares behind [`crate::instance::Model`]: a running model
-//! ([`Running`]) starts, steps, writes its outputs and counts its integrator steps. The models
-//! integrated by Dormand-Prince are a [`Simulation`] of their hybrid system, which supplies only
-//! what is its own ([`System`]: its held inputs, its start, its outputs); the Dog's backlash
-//! model, solved exactly by its own event loop, implements [`Running`] itself.
+//! ([`Running`]) starts, steps, writes its outputs, counts its integrator steps, and saves and
+//! installs its dynamic state. The models integrated by Dormand-Prince are a [`Simulation`] of
+//! their hybrid system, which supplies only what is its own ([`System`]: its held inputs, its
+//! start, its outputs, its discrete state); the Dog's backlash model, solved exactly by its own
+//! event loop, implements [`Running`] itself.
+//!
+//! # The dynamic state
+//! A serialized FMU state holds the variables and the dynamic state only
+//! (`instance::snapshot`): time, continuous state, discrete state, the inputs held over the
+//! last step, where the linkage's exact trajectory started, and the integrator's memory, which
+//! is all a model needs to continue bit for bit. Everything that follows from the parameters
+//! is rebuilt by the checks of initialization ([`crate::instance::Model::configure`]), and the
+//! dynamic state is installed on it only after it has been checked against that configuration
+//! (every index within its range for these tables, stops and modes, every time and state
+//! finite): a state forged with a valid checksum is rejected with a message, never run.
 
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use serde_with::serde_as;
+
+use crate::integrator::dopri5::Memory;
 use crate::integrator::{self, Simulation, StepReport};
+use crate::physics::linkage::{Linkage, Touching, Trajectory};
+use crate::physics::table::Axis;
+use crate::variables::Num;
 
 use super::shared::HeldInputs;
 
@@ -22,6 +41,11 @@ pub trait Running<V> {
     fn write_outputs(&self, v: &mut V);
     /// Integrator statistics (accepted, rejected steps) for `logAll`.
     fn statistics(&self) -> (u64, u64);
+    /// The dynamic state (see the module documentation), encoded.
+    fn save(&self) -> Result<Vec<u8>, String>;
+    /// Installs a dynamic state that [`Running::save`] encoded, after checking it against this
+    /// configuration; the message names the field, its value and the rule it breaks.
+    fn install(&mut self, state: &[u8]) -> Result<(), String>;
 }
 
 /// What a hybrid system integrated by Dormand-Prince supplies to run as a model.
@@ -38,6 +62,25 @@ pub trait System<const N: usize>: HeldInputs<N> {
     }
     /// Writes every output at `(t, x)` into `v`.
     fn write_outputs(&self, t: f64, x: &[f64; N], v: &mut Self::Vars);
+    /// The system's own part of the dynamic state: the held inputs, the discrete state and
+    /// where the linkage's trajectory started.
+    type Discrete: Serialize + DeserializeOwned;
+    fn discrete(&self) -> Self::Discrete;
+    /// Takes `discrete` over after checking it against the system's parameters; `t` is the
+    /// time of the state it belongs to.
+    fn install(&mut self, discrete: &Self::Discrete, t: f64) -> Result<(), String>;
+}
+
+/// The dynamic state of a [`Simulation`]: time, continuous state, the integrator's memory and
+/// the system's own part.
+#[serde_as]
+#[derive(Serialize, Deserialize)]
+struct Saved<D, const N: usize> {
+    t: f64,
+    #[serde_as(as = "[_; N]")]
+    x: [f64; N],
+    solver: Memory<N>,
+    sys: D,
 }
 
 impl<S: System<N>, const N: usize> Running<S::Vars> for Simulation<S, N> {
@@ -83,5 +126,143 @@ impl<S: System<N>, const N: usize> Running<S::Vars> for Simulation<S, N> {
 
     fn statistics(&self) -> (u64, u64) {
         (self.solver.accepted, self.solver.rejected)
+    }
+
+    fn save(&self) -> Result<Vec<u8>, String> {
+        encode(&Saved {
+            t: self.t,
+            x: self.x,
+            solver: self.solver.memory(),
+            sys: self.sys.discrete(),
+        })
+    }
+
+    fn install(&mut self, state: &[u8]) -> Result<(), String> {
+        let saved: Saved<S::Discrete, N> = decode(state)?;
+        finite("t", saved.t)?;
+        for (i, &x) in saved.x.iter().enumerate() {
+            finite(&format!("x[{i}]"), x)?;
+        }
+        self.solver.install(&saved.solver)?;
+        self.sys.install(&saved.sys, saved.t)?;
+        (self.t, self.x) = (saved.t, saved.x);
+        Ok(())
+    }
+}
+
+/// The encoding of a dynamic state (postcard: fields in declaration order, floats as their
+/// IEEE bytes, so that a round trip is exact).
+pub fn encode<T: Serialize>(state: &T) -> Result<Vec<u8>, String> {
+    postcard::to_allocvec(state).map_err(|e| format!("the dynamic state could not be encoded: {e}"))
+}
+
+/// A dynamic state from its encoding, every byte used.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
+    let (state, rest) = postcard::take_from_bytes(bytes)
+        .map_err(|e| format!("the dynamic state does not decode: {e}"))?;
+    if !rest.is_empty() {
+        return Err(format!(
+            "the dynamic state has {} bytes left over",
+            rest.len()
+        ));
+    }
+    Ok(state)
+}
+
+// Checks of the fields of a dynamic state; each message names the field, its value and the
+// rule.
+
+/// A time or state value: finite.
+pub fn finite(field: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{field} ({v}) must be a finite number", v = Num(v)))
+    }
+}
+
+/// Held inputs: finite, as `fmi2DoStep` requires of the inputs it holds.
+pub fn held_inputs(inputs: &[(&str, f64)]) -> Result<(), String> {
+    for &(name, v) in inputs {
+        finite(&format!("the held input {name}"), v)?;
+    }
+    Ok(())
+}
+
+/// The sign a model remembers of a relative speed: +1 or -1.
+pub fn sign(field: &str, v: f64) -> Result<(), String> {
+    if v == 1.0 || v == -1.0 {
+        Ok(())
+    } else {
+        Err(format!("{field} ({v}) must be 1 or -1", v = Num(v)))
+    }
+}
+
+/// A table region ([`Axis::segment`]): `0..=n` on a table with `n` breakpoints, 0 without one.
+pub fn region(field: &str, seg: usize, axis: Option<&Axis>) -> Result<(), String> {
+    match axis {
+        Some(axis) => {
+            let n = axis.breakpoints().len();
+            if seg > n {
+                return Err(format!(
+                    "{field} ({seg}) must be at most {n}, the regions of {} being 0 to {n}",
+                    axis.name()
+                ));
+            }
+        }
+        None if seg != 0 => {
+            return Err(format!(
+                "{field} ({seg}) must be 0: this configuration has no table there"
+            ));
+        }
+        None => {}
+    }
+    Ok(())
+}
+
+/// A linkage contact state: a stop of `linkage`, or none (always none without a linkage).
+pub fn stop(field: &str, stop: Touching, linkage: Option<&Linkage>) -> Result<(), String> {
+    match (stop, linkage) {
+        (None, _) => Ok(()),
+        (Some(i), Some(l)) if i < l.stop_count() => Ok(()),
+        (Some(i), Some(l)) => Err(format!(
+            "{field} ({i}) must be below {}, the number of stops of the linkage in use",
+            l.stop_count()
+        )),
+        (Some(i), None) => Err(format!(
+            "{field} ({i}) must be none: no linkage with stops is in use"
+        )),
+    }
+}
+
+/// Where and when a linkage's exact trajectory started: saved instead of the trajectory, which
+/// the model computes from it, its contact state and its force as it does when it starts one.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinkageStart {
+    t0: f64,
+    x_e0: f64,
+}
+
+impl LinkageStart {
+    pub fn of(path: &(f64, Trajectory)) -> LinkageStart {
+        LinkageStart {
+            t0: path.0,
+            x_e0: path.1.start(),
+        }
+    }
+
+    /// The start, checked: finite, and not after the state's time `t`.
+    pub fn checked(&self, t: f64) -> Result<(f64, f64), String> {
+        finite("the linkage trajectory's start time", self.t0)?;
+        finite("the linkage trajectory's start position", self.x_e0)?;
+        if self.t0 > t {
+            return Err(format!(
+                "the linkage trajectory's start time ({}) must not lie after the state's time \
+                 ({})",
+                Num(self.t0),
+                Num(t)
+            ));
+        }
+        Ok((self.t0, self.x_e0))
     }
 }

@@ -74,7 +74,7 @@ impl Regime {
 
 /// The contact law: stiffness `k`, damping `c`, half backlash `b`, and the effective inertia of
 /// the relative motion.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Backlash {
     pub k: f64,
     pub c: f64,
@@ -408,7 +408,7 @@ pub const MAX_PIECES: usize = 2_000_000;
 pub const MAX_CHANGES: usize = 10_000;
 
 /// How an oscillator regime moves.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Oscillation {
     /// `u = e^{-beta t} (u0 cos wd t + b_sin sin wd t)`, `v = e^{-beta t} (v0 cos + v_sin sin)`.
     Under { wd: f64, b_sin: f64, v_sin: f64 },
@@ -419,7 +419,7 @@ pub enum Oscillation {
 }
 
 /// The exact relative motion within one regime, from its start. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Motion {
     /// No contact torque: `theta = theta0 + w0 t + a t^2 / 2`.
     Free { s0: Relative, a: f64 },

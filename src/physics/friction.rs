@@ -52,7 +52,7 @@ impl ClutchMode {
 }
 
 /// What the mode decision needs at an instant.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {
     /// Slip `w_follower - w_base`.
     pub w: f64,

@@ -28,13 +28,11 @@
 //! (this force grows with the penetration). There is no closed-form trajectory then: a model
 //! integrates `dx_e/dt = v_e`.
 
-use serde::{Deserialize, Serialize};
-
 /// Stops a linkage can have (the Dog's layout: back stop, blocking stop, end stop).
 pub const MAX_STOPS: usize = 3;
 
 /// Which way a stop resists the linkage.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Side {
     /// Resists motion beyond `at` in the engaging direction (a ring or end stop).
     Front,
@@ -43,7 +41,7 @@ pub enum Side {
 }
 
 /// A one-sided spring-damper stop.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stop {
     /// Position along the engaging direction where contact begins.
     pub at: f64,
@@ -80,7 +78,7 @@ impl Stop {
 
 /// Friction on the linkage opposing its motion: `force tanh(v_e / v_threshold)`, a Coulomb
 /// force of magnitude `force` smoothed over `v_threshold`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Friction {
     /// The Coulomb force (N), non-negative.
     pub force: f64,
@@ -151,7 +149,7 @@ const MAX_BALANCE_ITERATIONS: usize = 60;
 /// The linkage's exact motion in one contact state under a constant force: `x_e0 + v0 t` when
 /// free, `x_e0 + (v0 / lambda) (1 - exp(-lambda t))` in contact. Plain data, so that a model
 /// can keep it as part of its state and evaluate it anywhere in a step.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Trajectory {
     x_e0: f64,
     v0: f64,
@@ -172,6 +170,11 @@ impl Trajectory {
             lambda: 0.0,
             reach: 0.0,
         }
+    }
+
+    /// The position it starts from.
+    pub fn start(&self) -> f64 {
+        self.x_e0
     }
 
     /// Speed a time `dt` after the start: `v0 exp(-lambda dt)`.
@@ -198,7 +201,7 @@ impl Trajectory {
 pub type Touching = Option<usize>;
 
 /// A massless linkage with viscous friction `b > 0` and up to [`MAX_STOPS`] stops.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Linkage {
     b: f64,
     stops: [Stop; MAX_STOPS],
@@ -221,6 +224,11 @@ impl Linkage {
             stops: all,
             n: stops.len(),
         }
+    }
+
+    /// How many stops it has.
+    pub fn stop_count(&self) -> usize {
+        self.n
     }
 
     fn stops(&self) -> &[Stop] {

@@ -5,9 +5,7 @@
 //! `J_base w_base' = tau_base - tau` and `J_follower w_follower' = tau_follower + tau`, where
 //! `tau` is the clutch torque on the follower (`interface.md`, sign conventions).
 
-use serde::{Deserialize, Serialize};
-
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shafts {
     pub j_base: f64,
     pub j_follower: f64,

@@ -25,7 +25,6 @@
 //! event indicators, and looks the region up again at each located crossing.
 
 use crate::variables::Num;
-use serde::{Deserialize, Serialize};
 
 /// Largest number of breakpoints on an axis (the fixed size of the stored arrays).
 pub const CAPACITY: usize = 10;
@@ -35,7 +34,7 @@ pub const CAPACITY: usize = 10;
 const MAX_POINTS: usize = 11;
 
 /// Interpolation between breakpoints (the `interpolation_method` parameter).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interpolation {
     /// Piecewise linear along each axis (bilinear in 2-D).
     Linear,
@@ -63,7 +62,7 @@ impl Interpolation {
 }
 
 /// Behaviour outside the breakpoint range (the `extrapolation_method` parameter).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Extrapolation {
     /// Continue with the end slope of the interpolant.
     Linear,
@@ -75,39 +74,14 @@ pub enum Extrapolation {
 
 /// A breakpoint axis: `n` strictly increasing finite values, `2 <= n <= CAPACITY`
 /// (`3 <= n` for [`Interpolation::Smooth`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axis {
     /// Breakpoints; entries from `n` on are zero (so that `PartialEq` ignores the caller's unused
     /// parameter elements).
     x: [f64; CAPACITY],
     n: usize,
     /// The breakpoint parameter, for messages.
-    name: AxisName,
-}
-
-/// An axis's parameter name. In an FMU state it is text, restored to the static name of one of
-/// the breakpoint parameters the models use.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct AxisName(&'static str);
-
-/// The breakpoint parameters of Cone.fmu and Dog.fmu (interface.md).
-const AXIS_NAMES: [&str; 2] = ["w_vector", "temperature_vector"];
-
-impl Serialize for AxisName {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(self.0)
-    }
-}
-
-impl<'de> Deserialize<'de> for AxisName {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<AxisName, D::Error> {
-        let name = <&str>::deserialize(d)?;
-        AXIS_NAMES
-            .into_iter()
-            .find(|k| *k == name)
-            .map(AxisName)
-            .ok_or_else(|| serde::de::Error::custom(format!("unknown table axis {name:?}")))
-    }
+    name: &'static str,
 }
 
 impl Axis {
@@ -168,8 +142,13 @@ impl Axis {
         Ok(Axis {
             x: stored,
             n: len,
-            name: AxisName(name),
+            name,
         })
+    }
+
+    /// The breakpoint parameter's name.
+    pub fn name(&self) -> &'static str {
+        self.name
     }
 
     /// The breakpoints (the first `n` values).
@@ -196,7 +175,7 @@ impl Axis {
         if arg.is_nan() {
             return Err(format!(
                 "{what} (NaN) is not a number, so it has no place on {}",
-                self.name.0
+                self.name
             ));
         }
         let (first, last) = (x[0], x[self.n - 1]);
@@ -204,7 +183,7 @@ impl Axis {
             return Err(format!(
                 "{what} ({arg}) is outside the range [{first}, {last}] of {} (extrapolation_method = \
                  Error)",
-                self.name.0,
+                self.name,
                 arg = Num(arg),
                 first = Num(first),
                 last = Num(last)
@@ -302,7 +281,7 @@ fn makima_slopes(x: &[f64], y: &[f64], out: &mut [f64]) {
 /// Where `arg` lies on an axis, as the weights that turn node values `y` and slopes `d` into
 /// the value of the piece of region `seg` there. Locating does the division once; a 2-D table
 /// applies the same weights to every row.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug)]
 enum Weights {
     /// Hold the end value `y[e]` (Nearest, or Error, which the caller never reaches).
     Hold(usize),
@@ -401,7 +380,7 @@ fn check_points(axis: &Axis, interpolation: Interpolation) -> Result<(), String>
     if axis.n < min {
         return Err(format!(
             "{} has {} breakpoints; interpolation_method = {} needs at least {min}",
-            axis.name.0,
+            axis.name,
             axis.n,
             interpolation.name()
         ));
@@ -410,7 +389,7 @@ fn check_points(axis: &Axis, interpolation: Interpolation) -> Result<(), String>
 }
 
 /// A 1-D table `y(x)` with its node slopes precomputed.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Table1 {
     axis: Axis,
     /// Values; zero from `n` on.
@@ -501,7 +480,7 @@ impl Table1 {
 /// A 2-D table `z(r, c)`: rows along axis `rows` (e.g. temperature), columns along axis `cols`
 /// (e.g. `|w|`); `z[i][j]` is row `i`, column `j`. The makima slopes of each row along the
 /// columns are precomputed.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Table2 {
     rows: Axis,
     cols: Axis,

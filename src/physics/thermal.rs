@@ -1,10 +1,8 @@
 //! The clutch's lumped thermal mass (cone.md section 6): `C dT/dt = P_loss + Q_H`, with the
 //! dissipated power `P_loss` heating it and `Q_H` the heat flow into it through port H.
 
-use serde::{Deserialize, Serialize};
-
 /// A lumped heat capacity `C > 0` (J/K).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThermalMass {
     pub heat_capacity: f64,
 }

@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::models::friction_clutch::{self, FrictionClutch};
-use crate::models::running::System;
+use crate::models::running::{self, LinkageStart, System};
 use crate::models::shared::{self, *};
 
 const PHI_R: usize = 0;
@@ -43,13 +43,13 @@ const NX: usize = 6;
 // The table makes one variant large; boxing it would put the model state on the heap, and that
 // state must stay plain data (copied for FMU states, no allocation).
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum MaxTorque {
     Constant(f64),
     Thermal { table: Table1, mass: ThermalMass },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     geometry: Geometry,
@@ -130,6 +130,17 @@ impl Inputs {
             q_t: v.Q_T,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("x_S", self.x_s),
+            ("F_S", self.f_s),
+            ("Q_T", self.q_t),
+        ]
+    }
 }
 
 /// Where the tooth overlap `delta` lies on the lever law `f = clamp((delta - z) / (h - z))`:
@@ -200,7 +211,7 @@ struct Mode {
     side: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Clutch {
     p: Params,
     u: Inputs,
@@ -533,8 +544,45 @@ pub(super) fn configure(
     })
 }
 
+/// The friction clutch approximation's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Discrete {
+    u: Inputs,
+    mode: Mode,
+    linkage: LinkageStart,
+}
+
 impl System<NX> for Clutch {
     type Vars = DogVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            mode: self.mode,
+            linkage: LinkageStart::of(&self.linkage_path),
+        }
+    }
+
+    /// The linkage contact must be a stop of the conserving port's linkage in use (blocking
+    /// stop up or down; none without the port), the temperature region one of its table.
+    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        let m = &d.mode;
+        let linkage = self.p.port.as_ref().map(|port| port.linkage(m.blocked));
+        running::stop("mode.stop", m.stop, linkage)?;
+        let table = match &self.p.max_torque {
+            MaxTorque::Thermal { table, .. } => Some(table.axis()),
+            MaxTorque::Constant(_) => None,
+        };
+        running::region("mode.seg_t", m.seg_t, table)?;
+        running::sign("mode.side", m.side)?;
+        let (t0, x_e0) = d.linkage.checked(t)?;
+        (self.u, self.mode) = (d.u, d.mode);
+        self.linkage_path = (t0, Trajectory::at_rest(x_e0));
+        self.restart_linkage(t0, x_e0);
+        Ok(())
+    }
 
     fn inputs(v: &DogVariables) -> Inputs {
         Inputs::new(v)

@@ -20,7 +20,6 @@ use crate::model_variables;
 use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
 use crate::variables::{EnumType, Meta, Num};
-use serde::{Deserialize, Serialize};
 
 use super::running::Running;
 use super::shared::{self, *};
@@ -242,7 +241,7 @@ fn start_speeds(v: &DogVariables, locked: bool) -> Result<(f64, f64), String> {
 
 /// Shift linkage geometry (dog.md section 1), along the engaging direction `x_e = dir x`:
 /// 0 fully disengaged, `g` where the teeth start to overlap, `g + h` fully engaged.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Geometry {
     /// `+1` (Positive) or `-1` (Negative).
     dir: f64,
@@ -280,11 +279,11 @@ impl Geometry {
 
 /// The running model, one variant per torque transmission model. Plain data (the variants
 /// differ in size, and boxing them would put the model state on the heap).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dog(Transmission);
 
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Transmission {
     TwoMode(two_mode::TwoMode),
     Approximation(approximation::Approximation),

@@ -29,7 +29,7 @@ use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, shafts, start_speeds};
-use crate::models::running::System;
+use crate::models::running::{self, LinkageStart, System};
 use crate::models::shared::*;
 
 const PHI_R: usize = 0;
@@ -40,14 +40,14 @@ const E_LOSS: usize = 4;
 const NX: usize = 5;
 
 /// The linkage of each mode: its friction and the stops that can touch it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Linkages {
     disengaged: Linkage,
     blocked: Linkage,
     engaged: Linkage,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     geometry: Geometry,
@@ -119,6 +119,15 @@ impl Inputs {
             f_s: v.F_S,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 3] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("F_S", self.f_s),
+        ]
+    }
 }
 
 /// The engagement modes of dog.md section 5.
@@ -165,7 +174,7 @@ struct Mode {
     before_teeth: bool,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Clutch {
     p: Params,
     u: Inputs,
@@ -176,8 +185,13 @@ pub(super) struct Clutch {
 
 impl Clutch {
     fn linkage(&self) -> Option<&Linkage> {
+        self.linkage_in(self.mode.phase)
+    }
+
+    /// The linkage of `phase`: its friction and the stops that can touch it.
+    fn linkage_in(&self, phase: Phase) -> Option<&Linkage> {
         let l = &self.p.linkages;
-        match self.mode.phase {
+        match phase {
             Phase::Disengaged => Some(&l.disengaged),
             Phase::Blocked => Some(&l.blocked),
             Phase::StaticContact => None,
@@ -453,8 +467,37 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dyn
     })
 }
 
+/// The dynamic modal clutch's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Discrete {
+    u: Inputs,
+    mode: Mode,
+    linkage: LinkageStart,
+}
+
 impl System<NX> for Clutch {
     type Vars = DogVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            mode: self.mode,
+            linkage: LinkageStart::of(&self.linkage_path),
+        }
+    }
+
+    /// The linkage contact must be a stop of the phase's linkage (none in static contact,
+    /// where the block holds the linkage).
+    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        let (t0, x_e0) = d.linkage.checked(t)?;
+        running::sign("mode.side", d.mode.side)?;
+        running::stop("mode.stop", d.mode.stop, self.linkage_in(d.mode.phase))?;
+        (self.u, self.mode) = (d.u, d.mode);
+        self.restart_linkage(t0, x_e0);
+        Ok(())
+    }
 
     fn inputs(v: &DogVariables) -> Inputs {
         Inputs::new(v)

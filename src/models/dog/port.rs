@@ -6,7 +6,6 @@
 
 use crate::physics::linkage::{Linkage, Side, Stop, Touching};
 use crate::variables::Num;
-use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry};
 use crate::models::shared::*;
@@ -16,7 +15,7 @@ const END_STOP: usize = 0;
 const BACK_STOP: usize = 1;
 
 /// The conserving-port linkage: the stops without and with the blocking stop at the teeth.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct ConservingPort {
     pub open: Linkage,
     pub blocking: Linkage,

@@ -13,7 +13,7 @@ use crate::physics::shafts::Shafts;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, TWO_MODE_SHIFT_LINKAGE_MODEL, shafts, start_speeds};
-use crate::models::running::System;
+use crate::models::running::{self, System};
 use crate::models::shared::{self, HeldInputs, finite, positive, shaft_tolerances};
 
 const PHI_R: usize = 0;
@@ -24,7 +24,7 @@ const E_LOSS: usize = 4;
 const NX: usize = 5;
 
 /// How the engagement is commanded.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Command {
     /// `S > 0.5`.
     Logic,
@@ -32,7 +32,7 @@ enum Command {
     Position(Geometry),
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     w_threshold: f64,
@@ -83,10 +83,20 @@ impl Inputs {
             x_s: v.x_S,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 4] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("S", self.s),
+            ("x_S", self.x_s),
+        ]
+    }
 }
 
 /// The clutch as a hybrid system: its discrete state is whether the teeth are engaged.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Clutch {
     p: Params,
     u: Inputs,
@@ -196,8 +206,32 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Two
     })
 }
 
+/// The two-mode clutch's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Discrete {
+    u: Inputs,
+    engaged: bool,
+    side: f64,
+}
+
 impl System<NX> for Clutch {
     type Vars = DogVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            engaged: self.engaged,
+            side: self.side,
+        }
+    }
+
+    fn install(&mut self, d: &Discrete, _t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        running::sign("side", d.side)?;
+        (self.u, self.engaged, self.side) = (d.u, d.engaged, d.side);
+        Ok(())
+    }
 
     fn inputs(v: &DogVariables) -> Inputs {
         Inputs::new(v)

@@ -50,14 +50,15 @@ use crate::variables::Num;
 
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
-use crate::models::running::Running;
+use crate::integrator::dopri5::Memory;
+use crate::models::running::{self, Running, decode, encode, finite as check_finite};
 use crate::models::shared::{self, *};
 
 /// Passes of the decision at one instant (each changes one part of the discrete state).
 const MAX_PASSES: usize = 10;
 
 /// The conserving-port linkage with the tooth-tooth friction on it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Port {
     linkage: ConservingPort,
     /// `tooth_to_tooth_kinetic_friction_coefficient / teeth_mean_radius`: the Coulomb force on
@@ -88,7 +89,7 @@ impl Port {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     geometry: Geometry,
@@ -221,6 +222,16 @@ impl Inputs {
             f_s: v.F_S,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 4] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("x_S", self.x_s),
+            ("F_S", self.f_s),
+        ]
+    }
 }
 
 /// The teeth's discrete state.
@@ -247,7 +258,7 @@ impl Mode {
 }
 
 /// The conserving-port linkage's state.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct LinkState {
     x_e: f64,
     /// The stop the linkage touches (an index into the linkage in use).
@@ -274,8 +285,31 @@ struct State {
     e_loss: f64,
 }
 
+/// The dynamic state of the backlash model: everything but its parameters.
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    u: Inputs,
+    mode: Mode,
+    region: Region,
+    link: SavedLink,
+    t: f64,
+    s: State,
+}
+
+/// The linkage's state without its integrator's settings (which follow from the parameters).
+#[derive(Serialize, Deserialize)]
+struct SavedLink {
+    x_e: f64,
+    stop: Touching,
+    raised: bool,
+    before_teeth: bool,
+    fast: bool,
+    side: f64,
+    solver: Memory<2>,
+}
+
 /// A running dynamic-with-backlash Dog Clutch. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DynamicBacklash {
     p: Params,
     u: Inputs,
@@ -796,6 +830,94 @@ impl Running<DogVariables> for DynamicBacklash {
     /// The shafts need no numerical integrator; the latched linkage's integrator steps.
     fn statistics(&self) -> (u64, u64) {
         (self.link.solver.accepted, self.link.solver.rejected)
+    }
+
+    fn save(&self) -> Result<Vec<u8>, String> {
+        let link = &self.link;
+        encode(&Saved {
+            u: self.u,
+            mode: self.mode,
+            region: self.region,
+            link: SavedLink {
+                x_e: link.x_e,
+                stop: link.stop,
+                raised: link.raised,
+                before_teeth: link.before_teeth,
+                fast: link.fast,
+                side: link.side,
+                solver: link.solver.memory(),
+            },
+            t: self.t,
+            s: self.s,
+        })
+    }
+
+    /// Gaps must be numbered by whole numbers, the latched gap's centre one of them; the
+    /// linkage contact a stop of the linkage in use (the open one while latched, whose
+    /// blocking stop is down; none without the conserving port).
+    fn install(&mut self, state: &[u8]) -> Result<(), String> {
+        let saved: Saved = decode(state)?;
+        running::held_inputs(&saved.u.named())?;
+        let (s, link) = (&saved.s, &saved.link);
+        for (field, v) in [
+            ("t", saved.t),
+            ("s.phi_c", s.phi_c),
+            ("s.w_c", s.w_c),
+            ("s.rel.theta", s.rel.theta),
+            ("s.rel.w", s.rel.w),
+            ("s.e_loss", s.e_loss),
+            ("link.x_e", link.x_e),
+        ] {
+            check_finite(field, v)?;
+        }
+        let (Region::Gap(k) | Region::Tips(k)) = saved.region;
+        if !(k.is_finite() && k.fract() == 0.0) {
+            return Err(format!(
+                "region ({k}): a gap's number must be a whole number",
+                k = Num(k)
+            ));
+        }
+        let latched = match saved.mode {
+            Mode::Engaged { gap, .. } => {
+                if !(gap.is_finite() && gap == self.p.centre((gap / self.p.pitch).round())) {
+                    return Err(format!(
+                        "mode's gap ({gap}) must be the centre of a gap, a whole number of \
+                         tooth pitches 2 pi / teeth_count ({pitch})",
+                        gap = Num(gap),
+                        pitch = Num(self.p.pitch)
+                    ));
+                }
+                true
+            }
+            Mode::Disengaged | Mode::Blocked => false,
+        };
+        if link.raised && (latched || self.p.port.is_none()) {
+            return Err(
+                "link.raised (true) must be false while the teeth are latched or without the \
+                 conserving port: the blocking stop is down then"
+                    .to_owned(),
+            );
+        }
+        let linkage = self
+            .p
+            .port
+            .as_ref()
+            .map(|port| port.linkage.linkage(link.raised));
+        running::stop("link.stop", link.stop, linkage)?;
+        running::sign("link.side", link.side)?;
+        self.link.solver.install(&link.solver)?;
+        (self.u, self.mode, self.region, self.t, self.s) =
+            (saved.u, saved.mode, saved.region, saved.t, saved.s);
+        let l = &mut self.link;
+        (l.x_e, l.stop, l.raised, l.before_teeth, l.fast, l.side) = (
+            link.x_e,
+            link.stop,
+            link.raised,
+            link.before_teeth,
+            link.fast,
+            link.side,
+        );
+        Ok(())
     }
 }
 
