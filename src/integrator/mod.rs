@@ -133,8 +133,9 @@ pub trait Hybrid<const N: usize>: Rhs<N> {
     fn next_mode(&mut self, t: f64, x: &mut [f64; N]) -> Result<Option<Transition>, StepError>;
 
     /// Chatter guard: events are coming too fast. Choose the physically plausible mode at
-    /// `(t, x)` and return its name; the rest of the step runs in it without events.
-    fn settle(&mut self, t: f64, x: &mut [f64; N]) -> &'static str;
+    /// `(t, x)` and return its name; the rest of the step runs in it without events. An error
+    /// (a table with `extrapolation_method = Error` left while deciding) fails the step.
+    fn settle(&mut self, t: f64, x: &mut [f64; N]) -> Result<&'static str, StepError>;
 }
 
 /// Runs the event iteration at `t` until the mode holds, recording each mode change in
@@ -170,7 +171,7 @@ pub fn decide_mode<S: Hybrid<N>, const N: usize>(
 ) -> Result<bool, StepError> {
     let settled = event_iteration(sys, t, x, report)?;
     if !settled {
-        guard(sys, t, x, report, "the event iteration did not settle");
+        guard(sys, t, x, report, "the event iteration did not settle")?;
     }
     Ok(settled)
 }
@@ -220,7 +221,7 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
                 *t = te;
                 solver.restart();
                 if !event_iteration(sys, *t, x, report)? {
-                    guard(sys, *t, x, report, "too many events in one step");
+                    guard(sys, *t, x, report, "too many events in one step")?;
                     detect = false;
                 }
                 g0 = sys.indicators(*t, x);
@@ -250,9 +251,10 @@ fn guard<S: Hybrid<N>, const N: usize>(
     x: &mut [f64; N],
     report: &mut StepReport,
     reason: &'static str,
-) {
-    let mode = sys.settle(t, x);
+) -> Result<(), StepError> {
+    let mode = sys.settle(t, x)?;
     report.chatter = Some(ChatterGuard { t, reason, mode });
+    Ok(())
 }
 
 #[cfg(test)]
@@ -295,10 +297,10 @@ mod tests {
             }
             Ok(None)
         }
-        fn settle(&mut self, _t: f64, x: &mut [f64; 2]) -> &'static str {
+        fn settle(&mut self, _t: f64, x: &mut [f64; 2]) -> Result<&'static str, StepError> {
             self.resting = true;
             *x = [0.0, 0.0];
-            "resting"
+            Ok("resting")
         }
     }
 

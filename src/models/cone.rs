@@ -198,8 +198,8 @@ enum Coefficients {
 
 impl Coefficients {
     /// Checks the rules of cone.md section 4 for the parameters `model` uses.
-    fn new(model: usize, v: &ConeVariables) -> Result<Coefficients, String> {
-        if model == 0 {
+    fn new(model: FrictionModel, v: &ConeVariables) -> Result<Coefficients, String> {
+        if model == FrictionModel::Fixed {
             let mu_k = positive("mu_kinetic", v.mu_kinetic)?;
             let mu_s = finite("mu_static", v.mu_static)?;
             greater("mu_static", mu_s, "mu_kinetic", mu_k)?;
@@ -233,7 +233,8 @@ impl Coefficients {
             Ok::<Table1, String>(table)
         };
         Ok(match model {
-            1 => {
+            // (Fixed returned above.)
+            FrictionModel::Fixed | FrictionModel::VelocityDependent => {
                 let mu_k = table1(speeds()?, "mu_kinetic_w_vector", &v.mu_kinetic_w_vector)?;
                 let mu_s = finite("mu_static", v.mu_static)?;
                 let n = mu_k.axis().breakpoints().len();
@@ -245,7 +246,7 @@ impl Coefficients {
                 )?;
                 Coefficients::Velocity { mu_k, mu_s }
             }
-            2 => {
+            FrictionModel::TemperatureDependent => {
                 let axis = temperatures()?;
                 let n = axis.breakpoints().len();
                 let mu_k = table1(axis, "mu_kinetic_T_vector", &v.mu_kinetic_T_vector)?;
@@ -258,7 +259,7 @@ impl Coefficients {
                 )?;
                 Coefficients::Temperature { mu_k, mu_s }
             }
-            _ => {
+            FrictionModel::TemperatureVelocityDependent => {
                 let (rows, cols) = (temperatures()?, speeds()?);
                 let mu_s = table1(rows, "mu_static_T_vector", &v.mu_static_T_vector)?;
                 let mu_k = Table2::new(
@@ -355,14 +356,7 @@ const RING_STOP: usize = 0;
 
 impl ShiftLinkage {
     fn new(v: &ConeVariables) -> Result<ShiftLinkage, String> {
-        let dir = match shared::item(
-            "linkage_travel_direction",
-            &LINKAGE_TRAVEL_DIRECTION,
-            v.linkage_travel_direction,
-        )? {
-            0 => 1.0,
-            _ => -1.0,
-        };
+        let dir = LinkageTravelDirection::parse(v.linkage_travel_direction)?.sign();
         let b = positive(
             "translational_viscous_coefficient",
             v.translational_viscous_coefficient,
@@ -415,6 +409,8 @@ struct Params {
     thermal: Option<ThermalMass>,
     /// The linkage of `shift_linkage_model = ConservingPort`.
     linkage: Option<ShiftLinkage>,
+    /// The clutch state at the start.
+    initial_state: InitialState,
 }
 
 /// Effective friction radius of the cone including its wedge factor (cone.md section 2,
@@ -427,13 +423,9 @@ impl Params {
     /// Checks every parameter this configuration uses; messages name parameter, value, rule.
     /// Parameters the configuration does not use are ignored (interface.md, "Both FMUs").
     fn new(v: &ConeVariables) -> Result<Params, String> {
-        let conserving = shared::item(
-            "shift_linkage_model",
-            &SHIFT_LINKAGE_MODEL,
-            v.shift_linkage_model,
-        )? == 1;
-        let model = shared::item("friction_model", &FRICTION_MODEL, v.friction_model)?;
-        shared::item("initial_state", &INITIAL_STATE, v.initial_state)?;
+        let linkage_model = ShiftLinkageModel::parse(v.shift_linkage_model)?;
+        let model = FrictionModel::parse(v.friction_model)?;
+        let initial_state = InitialState::parse(v.initial_state)?;
         let j_base = positive("J_B", v.J_B)?;
         let j_follower = positive("J_F", v.J_F)?;
         finite("w_B_start", v.w_B_start)?;
@@ -449,7 +441,7 @@ impl Params {
                 alpha = Num(alpha)
             ));
         }
-        let thermal = if model >= 2 {
+        let thermal = if model.thermal() {
             Some(ThermalMass {
                 heat_capacity: positive("thermal_mass", v.thermal_mass)?,
             })
@@ -465,11 +457,11 @@ impl Params {
             f_threshold: non_negative("F_threshold", v.F_threshold)?,
             c_visc: non_negative("c_visc", v.c_visc)?,
             thermal,
-            linkage: if conserving {
-                Some(ShiftLinkage::new(v)?)
-            } else {
-                None
+            linkage: match linkage_model {
+                ShiftLinkageModel::ConservingPort => Some(ShiftLinkage::new(v)?),
+                ShiftLinkageModel::PhysicalSignal => None,
             },
+            initial_state,
         })
     }
 }
@@ -661,6 +653,9 @@ impl HeldInputs<NX> for Clutch {
 }
 
 impl FrictionClutch<NX> for Clutch {
+    /// The linkage contact, the threshold state, the temperature and the slip-speed regions.
+    const DISCRETE_PARTS: usize = 4;
+
     /// Decides the first part of the discrete state other than the friction mode that does
     /// not hold at `(t, x)`. A table with `extrapolation_method = Error` fails here when its
     /// argument leaves the table.
@@ -793,7 +788,7 @@ impl Hybrid<NX> for Clutch {
         friction_clutch::next_mode(self, t, x)
     }
 
-    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> &'static str {
+    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> Result<&'static str, integrator::StepError> {
         friction_clutch::settle(self, t, x)
     }
 }
@@ -869,12 +864,7 @@ impl System<NX> for Clutch {
     /// iteration (a Locked start that cannot hold unlocks at once; an Unlocked start at zero
     /// slip may lock), which is logged.
     fn prepare(&mut self, t: f64, x: &[f64; NX], v: &ConeVariables) -> Result<(), String> {
-        for _ in 0..4 {
-            let change = self.next_discrete(t, x);
-            if change.map_err(|e| e.message)?.is_none() {
-                break;
-            }
-        }
+        friction_clutch::settle_discrete(self, t, x).map_err(|e| e.message)?;
         let x_e0 = self.p.linkage.map_or(0.0, |l| l.dir * v.delta_p_start);
         self.restart_linkage(t, x_e0);
         Ok(())
@@ -921,7 +911,7 @@ impl Model for Cone {
 
     fn configure(v: &ConeVariables, experiment: &Experiment) -> Result<Cone, String> {
         let p = Params::new(v)?;
-        let locked = v.initial_state == 2;
+        let locked = p.initial_state == InitialState::Locked;
         if locked && v.w_B_start != v.w_F_start {
             return Err(format!(
                 "initial_state = Locked requires w_B_start ({}) to equal w_F_start ({})",
@@ -1002,14 +992,34 @@ mod tests {
     fn chatter_guard_locks_an_engaged_clutch_within_its_static_limit() {
         let mut c = clutch(ClutchMode::SlipPositive);
         let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0, 300.0];
-        assert_eq!(c.settle(0.0, &mut x), "Locked");
+        assert_eq!(c.settle(0.0, &mut x), Ok("Locked"));
         assert_eq!(x[W_B], x[W_F], "speeds merged");
         // Beyond the static limit (tau_req = J_F tau_B / J = 20 N.m > tau_S = 10.7 N.m) the
         // slip goes the way the torques drive it: F lags.
         let mut c = clutch(ClutchMode::SlipPositive);
         c.u.tau_b = 70.0;
         let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0, 300.0];
-        assert_eq!(c.settle(0.0, &mut x), "Slipping-");
+        assert_eq!(c.settle(0.0, &mut x), Ok("Slipping-"));
+    }
+
+    #[test]
+    fn chatter_guard_fails_the_step_where_the_state_left_an_error_table() {
+        // TemperatureDependent with extrapolation_method = Error, the temperature beyond
+        // temperature_vector [280, 320] K when the guard acts: the step fails with the table's
+        // message (the guard used to ignore it and leave the region stale).
+        let v = ConeVariables {
+            friction_model: 3,
+            extrapolation_method: 3,
+            ..ConeVariables::default()
+        };
+        let mut c = clutch(ClutchMode::SlipPositive);
+        c.p = Params::new(&v).unwrap();
+        let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0, 400.0];
+        assert_eq!(
+            c.settle(0.0, &mut x).unwrap_err().message,
+            "at t = 0: T (400) is outside the range [280, 320] of temperature_vector \
+             (extrapolation_method = Error)"
+        );
     }
 
     #[test]

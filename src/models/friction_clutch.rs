@@ -6,11 +6,16 @@
 
 use crate::integrator::{StepError, Transition};
 use crate::physics::friction::{self, ClutchMode, Contact};
+use crate::variables::Num;
 
 use super::shared::HeldInputs;
 
 /// What a friction clutch model provides to the shared event iteration.
 pub trait FrictionClutch<const N: usize>: HeldInputs<N> {
+    /// The parts of the model's own discrete state. [`FrictionClutch::next_discrete`] changes
+    /// one part per call, each decided from scratch after the parts it depends on, so this
+    /// many calls plus one that changes nothing settle them ([`settle_discrete`]).
+    const DISCRETE_PARTS: usize;
     /// Decides the first part of the model's own discrete state that does not hold at `(t, x)`.
     fn next_discrete(&mut self, t: f64, x: &[f64; N]) -> Result<Option<Transition>, StepError>;
     /// What the friction mode decision needs at `(t, x)`.
@@ -54,22 +59,40 @@ pub fn next_mode<C: FrictionClutch<N>, const N: usize>(
     Ok(change)
 }
 
+/// Decides the model's own discrete state at `(t, x)` silently, part after part, within
+/// [`FrictionClutch::DISCRETE_PARTS`] changes; a table error (`extrapolation_method = Error`)
+/// is returned, and so is a state that keeps changing (which the parts' order rules out).
+pub fn settle_discrete<C: FrictionClutch<N>, const N: usize>(
+    c: &mut C,
+    t: f64,
+    x: &[f64; N],
+) -> Result<(), StepError> {
+    for _ in 0..=C::DISCRETE_PARTS {
+        if c.next_discrete(t, x)?.is_none() {
+            return Ok(());
+        }
+    }
+    Err(StepError::new(format!(
+        "at t = {t}: the discrete state still changed after {} changes, one per part of it",
+        C::DISCRETE_PARTS + 1,
+        t = Num(t)
+    )))
+}
+
 /// The chatter guard ([`crate::integrator::Hybrid::settle`]): the slip keeps returning to
 /// zero, so decide as at a located crossing (slip taken as zero): an engaged clutch within its
 /// static limit locks, otherwise the slip continues the way the torques drive it. The other
-/// parts of the discrete state follow the state as usual (a table error would have been
-/// reported by the event iteration that led here).
+/// parts of the discrete state follow the state as usual ([`settle_discrete`]); where that
+/// fails (the state has left a table with `extrapolation_method = Error` at the instant the
+/// guard acts), the step fails with the table's message, as it does wherever else the
+/// argument leaves such a table.
 pub fn settle<C: FrictionClutch<N>, const N: usize>(
     c: &mut C,
     t: f64,
     x: &mut [f64; N],
-) -> &'static str {
+) -> Result<&'static str, StepError> {
     let x_e = c.x_e(t);
-    for _ in 0..6 {
-        if !matches!(c.next_discrete(t, x), Ok(Some(_))) {
-            break;
-        }
-    }
+    settle_discrete(c, t, x)?;
     let at_zero = Contact {
         w: 0.0,
         ..c.contact(t, x)
@@ -79,5 +102,5 @@ pub fn settle<C: FrictionClutch<N>, const N: usize>(
     c.switch(friction::next_mode(mode, &at_zero, w_tol), x);
     band(c, x);
     c.restart_linkage(t, x_e);
-    c.friction_state().0.name()
+    Ok(c.friction_state().0.name())
 }

@@ -98,7 +98,7 @@ pub fn shaft_tolerances(rtol: f64, w_a: f64, w_b: f64, j_total: f64) -> (f64, f6
 }
 
 /// An enumeration parameter's value as its item index (0-based), or the error naming it.
-pub fn item(name: &str, e: &EnumType, value: i32) -> Result<usize, String> {
+fn item(name: &str, e: &EnumType, value: i32) -> Result<usize, String> {
     match e.item_name(value) {
         Some(_) => Ok(usize::try_from(value - 1).expect("item values start at 1")),
         None => Err(format!(
@@ -106,6 +106,113 @@ pub fn item(name: &str, e: &EnumType, value: i32) -> Result<usize, String> {
             e.name,
             e.items.len()
         )),
+    }
+}
+
+/// An enumeration parameter's value as one of `variants`, the Rust enum's values in the order
+/// of `e`'s items; the error names the parameter, the value and the rule.
+pub fn parse<T: Copy, const K: usize>(
+    name: &str,
+    e: &EnumType,
+    value: i32,
+    variants: [T; K],
+) -> Result<T, String> {
+    debug_assert_eq!(
+        K,
+        e.items.len(),
+        "{name}: one variant per item of {}",
+        e.name
+    );
+    item(name, e, value).map(|i| variants[i])
+}
+
+/// `shift_linkage_model` ([`SHIFT_LINKAGE_MODEL`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShiftLinkageModel {
+    PhysicalSignal,
+    ConservingPort,
+}
+
+impl ShiftLinkageModel {
+    pub fn parse(value: i32) -> Result<ShiftLinkageModel, String> {
+        use ShiftLinkageModel::*;
+        parse(
+            "shift_linkage_model",
+            &SHIFT_LINKAGE_MODEL,
+            value,
+            [PhysicalSignal, ConservingPort],
+        )
+    }
+}
+
+/// `friction_model` ([`FRICTION_MODEL`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrictionModel {
+    Fixed,
+    VelocityDependent,
+    TemperatureDependent,
+    TemperatureVelocityDependent,
+}
+
+impl FrictionModel {
+    pub fn parse(value: i32) -> Result<FrictionModel, String> {
+        use FrictionModel::*;
+        let all = [
+            Fixed,
+            VelocityDependent,
+            TemperatureDependent,
+            TemperatureVelocityDependent,
+        ];
+        parse("friction_model", &FRICTION_MODEL, value, all)
+    }
+
+    /// The models over temperature, which have a thermal mass.
+    pub fn thermal(self) -> bool {
+        matches!(
+            self,
+            FrictionModel::TemperatureDependent | FrictionModel::TemperatureVelocityDependent
+        )
+    }
+}
+
+/// `initial_state` ([`INITIAL_STATE`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InitialState {
+    Unlocked,
+    Locked,
+}
+
+impl InitialState {
+    pub fn parse(value: i32) -> Result<InitialState, String> {
+        use InitialState::*;
+        parse("initial_state", &INITIAL_STATE, value, [Unlocked, Locked])
+    }
+}
+
+/// `linkage_travel_direction` ([`LINKAGE_TRAVEL_DIRECTION`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LinkageTravelDirection {
+    Positive,
+    Negative,
+}
+
+impl LinkageTravelDirection {
+    pub fn parse(value: i32) -> Result<LinkageTravelDirection, String> {
+        use LinkageTravelDirection::*;
+        parse(
+            "linkage_travel_direction",
+            &LINKAGE_TRAVEL_DIRECTION,
+            value,
+            [Positive, Negative],
+        )
+    }
+
+    /// `+1` or `-1`: the engaging coordinate is `x_e = sign x`.
+    pub fn sign(self) -> f64 {
+        match self {
+            LinkageTravelDirection::Positive => 1.0,
+            LinkageTravelDirection::Negative => -1.0,
+        }
     }
 }
 
@@ -187,19 +294,24 @@ pub fn each_greater(a_name: &str, a: &[f64], b_name: &str, b: &[f64]) -> Result<
 
 /// The table interpolation of the `interpolation_method` parameter.
 pub fn interpolation(value: i32) -> Result<Interpolation, String> {
-    Ok(match item("interpolation_method", &INTERPOLATION, value)? {
-        0 => Interpolation::Linear,
-        _ => Interpolation::Smooth,
-    })
+    use Interpolation::*;
+    parse(
+        "interpolation_method",
+        &INTERPOLATION,
+        value,
+        [Linear, Smooth],
+    )
 }
 
 /// The table extrapolation of the `extrapolation_method` parameter.
 pub fn extrapolation(value: i32) -> Result<Extrapolation, String> {
-    Ok(match item("extrapolation_method", &EXTRAPOLATION, value)? {
-        0 => Extrapolation::Linear,
-        1 => Extrapolation::Nearest,
-        _ => Extrapolation::Error,
-    })
+    use Extrapolation::*;
+    parse(
+        "extrapolation_method",
+        &EXTRAPOLATION,
+        value,
+        [Linear, Nearest, Error],
+    )
 }
 
 /// A model's system whose inputs are held over each communication step, and whose shift
@@ -243,5 +355,34 @@ mod tests {
             "friction_model (5) must be one of the FrictionModel values 1 to 4"
         );
         assert_eq!(item("initial_state", &INITIAL_STATE, 2), Ok(1));
+    }
+
+    #[test]
+    fn every_enumeration_item_parses_to_its_variant() {
+        let n = |e: &EnumType| i32::try_from(e.items.len()).unwrap();
+        for value in 1..=n(&SHIFT_LINKAGE_MODEL) {
+            ShiftLinkageModel::parse(value).unwrap();
+        }
+        for value in 1..=n(&FRICTION_MODEL) {
+            FrictionModel::parse(value).unwrap();
+        }
+        for value in 1..=n(&INITIAL_STATE) {
+            InitialState::parse(value).unwrap();
+        }
+        for value in 1..=n(&LINKAGE_TRAVEL_DIRECTION) {
+            LinkageTravelDirection::parse(value).unwrap();
+        }
+        for value in 1..=n(&INTERPOLATION) {
+            interpolation(value).unwrap();
+        }
+        for value in 1..=n(&EXTRAPOLATION) {
+            extrapolation(value).unwrap();
+        }
+        assert_eq!(InitialState::parse(2), Ok(InitialState::Locked));
+        assert_eq!(extrapolation(3), Ok(Extrapolation::Error));
+        assert_eq!(
+            FrictionModel::parse(0).unwrap_err(),
+            "friction_model (0) must be one of the FrictionModel values 1 to 4"
+        );
     }
 }

@@ -90,11 +90,8 @@ impl Params {
         } else {
             MaxTorque::Constant(positive("T_max_const", v.T_max_const)?)
         };
-        let conserving = shared::item(
-            "shift_linkage_model",
-            &SHIFT_LINKAGE_MODEL,
-            v.shift_linkage_model,
-        )? == 1;
+        let conserving =
+            ShiftLinkageModel::parse(v.shift_linkage_model)? == ShiftLinkageModel::ConservingPort;
         Ok(Params {
             shafts: shafts(v)?,
             geometry,
@@ -352,6 +349,10 @@ impl HeldInputs<NX> for Clutch {
 }
 
 impl FrictionClutch<NX> for Clutch {
+    /// Before the teeth, blocked, the linkage contact, the lever region and the temperature
+    /// region.
+    const DISCRETE_PARTS: usize = 5;
+
     /// Decides the first part of the discrete state other than the friction mode that does
     /// not hold: linkage contact and blocking, lever region, temperature table region.
     fn next_discrete(&mut self, t: f64, x: &[f64; NX]) -> Result<Option<Transition>, StepError> {
@@ -494,7 +495,7 @@ impl Hybrid<NX> for Clutch {
         friction_clutch::next_mode(self, t, x)
     }
 
-    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> &'static str {
+    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> Result<&'static str, StepError> {
         friction_clutch::settle(self, t, x)
     }
 }
@@ -509,7 +510,7 @@ pub(super) fn configure(
     experiment: &Experiment,
 ) -> Result<Approximation, String> {
     let p = Params::new(v)?;
-    let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
+    let locked = InitialState::parse(v.initial_state)? == InitialState::Locked;
     let (w_r, w_h) = start_speeds(v, locked)?;
     let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
     let temperature = positive("temperature_start", v.temperature_start)?;
@@ -591,12 +592,7 @@ impl System<NX> for Clutch {
     /// The lever, linkage and table state follow from the start silently; the friction mode
     /// through the logged event iteration.
     fn prepare(&mut self, t: f64, x: &[f64; NX], v: &DogVariables) -> Result<(), String> {
-        for _ in 0..6 {
-            let change = self.next_discrete(t, x);
-            if change.map_err(|e| e.message)?.is_none() {
-                break;
-            }
-        }
+        friction_clutch::settle_discrete(self, t, x).map_err(|e| e.message)?;
         self.restart_linkage(t, self.p.geometry.dir * v.delta_p_start);
         Ok(())
     }

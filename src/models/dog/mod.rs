@@ -59,8 +59,59 @@ pub static TWO_MODE_SHIFT_LINKAGE_MODEL: EnumType = EnumType {
     ],
 };
 
-/// Ring-hub clearance plus tooth height: the fully engaged linkage position.
-const FULL_ENGAGEMENT: f64 = 0.003 + 0.01;
+/// `torque_transmission_model` ([`TORQUE_TRANSMISSION_MODEL`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TorqueTransmissionModel {
+    TwoMode,
+    FrictionClutchApproximation,
+    DynamicWithBacklash,
+    DynamicModal,
+}
+
+impl TorqueTransmissionModel {
+    fn parse(value: i32) -> Result<TorqueTransmissionModel, String> {
+        use TorqueTransmissionModel::*;
+        let all = [
+            TwoMode,
+            FrictionClutchApproximation,
+            DynamicWithBacklash,
+            DynamicModal,
+        ];
+        shared::parse(
+            "torque_transmission_model",
+            &TORQUE_TRANSMISSION_MODEL,
+            value,
+            all,
+        )
+    }
+}
+
+/// `two_mode_shift_linkage_model` ([`TWO_MODE_SHIFT_LINKAGE_MODEL`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TwoModeShiftLinkageModel {
+    LogicControlled,
+    PhysicalSignal,
+}
+
+impl TwoModeShiftLinkageModel {
+    fn parse(value: i32) -> Result<TwoModeShiftLinkageModel, String> {
+        use TwoModeShiftLinkageModel::*;
+        shared::parse(
+            "two_mode_shift_linkage_model",
+            &TWO_MODE_SHIFT_LINKAGE_MODEL,
+            value,
+            [LogicControlled, PhysicalSignal],
+        )
+    }
+}
+
+/// Default `ring_hub_backlash`: the clearance when disengaged.
+const RING_HUB_BACKLASH: f64 = 0.003;
+/// Default `tooth_height`.
+const TOOTH_HEIGHT: f64 = 0.01;
+/// The fully engaged linkage position of the defaults, ring-hub clearance plus tooth height
+/// (the default of `x_S`).
+const FULL_ENGAGEMENT: f64 = RING_HUB_BACKLASH + TOOTH_HEIGHT;
 
 model_variables! {
     /// Every variable of Dog.fmu (`interface.md`), in value-reference order.
@@ -148,9 +199,9 @@ model_variables! {
         /// Abstract shift linkage control (TwoMode)
         two_mode_shift_linkage_model: i32 = 1, Meta::enum_parameter(&TWO_MODE_SHIFT_LINKAGE_MODEL);
         /// Tooth height
-        tooth_height: f64 = 0.01, Meta::parameter(&LENGTH);
+        tooth_height: f64 = TOOTH_HEIGHT, Meta::parameter(&LENGTH);
         /// Ring-hub clearance when disengaged
-        ring_hub_backlash: f64 = 0.003, Meta::parameter(&LENGTH);
+        ring_hub_backlash: f64 = RING_HUB_BACKLASH, Meta::parameter(&LENGTH);
         /// Shift linkage control (FrictionClutchApproximation, DynamicWithBacklash)
         shift_linkage_model: i32 = 1, Meta::enum_parameter(&SHIFT_LINKAGE_MODEL);
         /// Hard stop at the back of the shift linkage (conserving port)
@@ -256,14 +307,7 @@ struct Geometry {
 impl Geometry {
     /// Checks `h > z > 0` and `g > 0` (dog.md section 1).
     fn new(v: &DogVariables) -> Result<Geometry, String> {
-        let dir = match shared::item(
-            "linkage_travel_direction",
-            &LINKAGE_TRAVEL_DIRECTION,
-            v.linkage_travel_direction,
-        )? {
-            0 => 1.0,
-            _ => -1.0,
-        };
+        let dir = LinkageTravelDirection::parse(v.linkage_travel_direction)?.sign();
         let g = positive("ring_hub_backlash", v.ring_hub_backlash)?;
         let h = positive("tooth_height", v.tooth_height)?;
         let z = positive("overlap_length_threshold", v.overlap_length_threshold)?;
@@ -299,15 +343,16 @@ impl Model for Dog {
     }
 
     fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dog, String> {
-        let model = match shared::item(
-            "torque_transmission_model",
-            &TORQUE_TRANSMISSION_MODEL,
-            v.torque_transmission_model,
-        )? {
-            0 => Transmission::TwoMode(two_mode::configure(v, experiment)?),
-            1 => Transmission::Approximation(approximation::configure(v, experiment)?),
-            2 => Transmission::Backlash(backlash::DynamicBacklash::configure(v, experiment)?),
-            _ => Transmission::Modal(modal::configure(v, experiment)?),
+        use TorqueTransmissionModel::*;
+        let model = match TorqueTransmissionModel::parse(v.torque_transmission_model)? {
+            TwoMode => Transmission::TwoMode(two_mode::configure(v, experiment)?),
+            FrictionClutchApproximation => {
+                Transmission::Approximation(approximation::configure(v, experiment)?)
+            }
+            DynamicWithBacklash => {
+                Transmission::Backlash(backlash::DynamicBacklash::configure(v, experiment)?)
+            }
+            DynamicModal => Transmission::Modal(modal::configure(v, experiment)?),
         };
         Ok(Dog(model))
     }

@@ -423,13 +423,13 @@ impl Hybrid<NX> for Clutch {
     /// Every phase change moves the linkage or the speeds away from its boundary, so the
     /// event iteration settles; should it not, the remaining parts of the discrete state (the
     /// stop the linkage touches) are still decided, and the phase kept.
-    fn settle(&mut self, t: f64, _x: &mut [f64; NX]) -> &'static str {
+    fn settle(&mut self, t: f64, _x: &mut [f64; NX]) -> Result<&'static str, StepError> {
         let x_e = self.x_e(t);
         if let Some(l) = self.linkage() {
             self.mode.stop = l.contact_at(x_e, self.f_e());
         }
         self.restart_linkage(t, x_e);
-        self.mode.phase.name()
+        Ok(self.mode.phase.name())
     }
 }
 

@@ -12,9 +12,9 @@ use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, 
 use crate::physics::shafts::Shafts;
 use serde::{Deserialize, Serialize};
 
-use super::{DogVariables, Geometry, TWO_MODE_SHIFT_LINKAGE_MODEL, shafts, start_speeds};
+use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shafts, start_speeds};
 use crate::models::running::{self, System};
-use crate::models::shared::{self, HeldInputs, finite, positive, shaft_tolerances};
+use crate::models::shared::{HeldInputs, finite, positive, shaft_tolerances};
 
 const PHI_R: usize = 0;
 const PHI_H: usize = 1;
@@ -44,11 +44,8 @@ struct Params {
 
 impl Params {
     fn new(v: &DogVariables) -> Result<Params, String> {
-        let logic = shared::item(
-            "two_mode_shift_linkage_model",
-            &TWO_MODE_SHIFT_LINKAGE_MODEL,
-            v.two_mode_shift_linkage_model,
-        )? == 0;
+        let logic = TwoModeShiftLinkageModel::parse(v.two_mode_shift_linkage_model)?
+            == TwoModeShiftLinkageModel::LogicControlled;
         let command = if logic {
             Command::Logic
         } else {
@@ -174,8 +171,8 @@ impl Hybrid<NX> for Clutch {
     }
 
     /// One event at most per command: chatter cannot happen; keep the mode.
-    fn settle(&mut self, _t: f64, _x: &mut [f64; NX]) -> &'static str {
-        name(self.engaged)
+    fn settle(&mut self, _t: f64, _x: &mut [f64; NX]) -> Result<&'static str, StepError> {
+        Ok(name(self.engaged))
     }
 }
 

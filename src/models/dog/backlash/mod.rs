@@ -52,7 +52,7 @@ use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::integrator::dopri5::Memory;
 use crate::models::running::{self, Running, decode, encode, finite as check_finite};
-use crate::models::shared::{self, *};
+use crate::models::shared::*;
 
 /// Passes of the decision at one instant (each changes one part of the discrete state).
 const MAX_PASSES: usize = 10;
@@ -102,11 +102,8 @@ struct Params {
 
 impl Params {
     fn new(v: &DogVariables) -> Result<Params, String> {
-        let conserving = shared::item(
-            "shift_linkage_model",
-            &SHIFT_LINKAGE_MODEL,
-            v.shift_linkage_model,
-        )? == 1;
+        let conserving =
+            ShiftLinkageModel::parse(v.shift_linkage_model)? == ShiftLinkageModel::ConservingPort;
         let shafts = shafts(v)?;
         let geometry = Geometry::new(v)?;
         let teeth = positive("teeth_count", v.teeth_count)?;
@@ -329,7 +326,7 @@ impl DynamicBacklash {
         experiment: &Experiment,
     ) -> Result<DynamicBacklash, String> {
         let p = Params::new(v)?;
-        let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
+        let locked = InitialState::parse(v.initial_state)? == InitialState::Locked;
         let dphi = finite("delta_phi_start", v.delta_phi_start)?;
         // Engaged at the start does not need equal speeds here (the teeth have play).
         let (w_r, w_h) = start_speeds(v, false)?;
