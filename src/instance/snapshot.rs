@@ -4,8 +4,9 @@
 //! In memory (`fmi2GetFMUstate`, `fmi2SetFMUstate`) a [`Snapshot`] holds the life-cycle state,
 //! every variable value (parameters, inputs and the outputs as last computed), the experiment,
 //! the last communication point and a copy of the whole model (its validated parameters too):
-//! a Rust object this library made itself, so taking and restoring a state is a copy and a
-//! restored instance continues bit for bit as the original did. Not in it: the instance name,
+//! a Rust object this library made itself, so taking and restoring a state is a copy (fast:
+//! nothing is rebuilt or checked; issue 15 measures it) and a restored instance continues bit
+//! for bit as the original did. Not in it: the instance name,
 //! the callbacks and the logging settings, which belong to the importer.
 //!
 //! The serialized form holds the same but, of the model, only its dynamic state
