@@ -14,6 +14,7 @@ use serde::de::DeserializeOwned;
 use crate::integrator::StepReport;
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
+use crate::models::running::Running;
 use crate::variables::{BaseType, Causality, Num, Slot, Value, Variability};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
@@ -36,6 +37,38 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// event location and energy bookkeeping become meaningless.
 const TOLERANCE_RANGE: (f64, f64) = (1e-12, 1e-2);
 
+impl Experiment {
+    /// Checks an experiment that did not come through `fmi2SetupExperiment` (a deserialized
+    /// FMU state's) against the rules that function enforces.
+    pub fn check(&self) -> Result<(), String> {
+        let (start, tol) = (self.start_time, self.tolerance);
+        if !start.is_finite() {
+            return Err(format!(
+                "startTime ({start}) must be a finite number",
+                start = Num(start)
+            ));
+        }
+        if let Some(stop) = self.stop_time
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(format!(
+                "stopTime ({stop}) must be finite and not before startTime ({start})",
+                stop = Num(stop),
+                start = Num(start)
+            ));
+        }
+        let (lo, hi) = TOLERANCE_RANGE;
+        if !(lo..=hi).contains(&tol) {
+            return Err(format!(
+                "tolerance ({tol}) must lie in [{lo:e}, {hi:e}], where fmi2SetupExperiment \
+                 clamps it",
+                tol = Num(tol)
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for Experiment {
     fn default() -> Self {
         Experiment {
@@ -53,13 +86,25 @@ pub fn same_time(a: f64, b: f64) -> bool {
 }
 
 /// A clutch model behind the generic instance.
-pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
+pub trait Model: Sized + Clone + Send + 'static {
     /// The model's variables (inputs, parameters, outputs), declared with
     /// [`crate::model_variables!`].
     type Vars: Default + Clone + Send + Serialize + DeserializeOwned + 'static;
 
     /// The model description, computed once.
     fn description() -> &'static Description<Self::Vars>;
+
+    /// Validates the parameters and sets up the model at the start time, before any decision
+    /// of its discrete state. The error names the parameter, its value and the rule.
+    fn configure(vars: &Self::Vars, experiment: &Experiment) -> Result<Self, String>;
+
+    /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
+    /// message and leaves the model unchanged.
+    fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
+
+    /// The running model behind the calls below.
+    fn running(&self) -> &dyn Running<Self::Vars>;
+    fn running_mut(&mut self) -> &mut dyn Running<Self::Vars>;
 
     /// Validates the parameters and inputs and sets up the state at the start time
     /// (`fmi2ExitInitializationMode`). The error names the parameter, its value and the rule.
@@ -68,11 +113,11 @@ pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
         vars: &Self::Vars,
         experiment: &Experiment,
         report: &mut StepReport,
-    ) -> Result<Self, String>;
-
-    /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
-    /// message and leaves the model unchanged.
-    fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
+    ) -> Result<Self, String> {
+        let mut model = Self::configure(vars, experiment)?;
+        model.running_mut().start(vars, report)?;
+        Ok(model)
+    }
 
     /// Advances to `t_end` with the inputs in `vars` held constant.
     fn do_step(
@@ -80,16 +125,24 @@ pub trait Model: Sized + Clone + Send + Serialize + DeserializeOwned + 'static {
         vars: &Self::Vars,
         t_end: f64,
         report: &mut StepReport,
-    ) -> Result<(), String>;
+    ) -> Result<(), String> {
+        self.running_mut().do_step(vars, t_end, report)
+    }
 
     /// Current time of the model.
-    fn time(&self) -> f64;
+    fn time(&self) -> f64 {
+        self.running().time()
+    }
 
     /// Writes every output into `vars`.
-    fn write_outputs(&self, vars: &mut Self::Vars);
+    fn write_outputs(&self, vars: &mut Self::Vars) {
+        self.running().write_outputs(vars);
+    }
 
     /// Integrator statistics (accepted, rejected steps) for `logAll`.
-    fn statistics(&self) -> (u64, u64);
+    fn statistics(&self) -> (u64, u64) {
+        self.running().statistics()
+    }
 }
 
 /// The FMI calls on an instance, with C arguments already turned into Rust values.
@@ -636,38 +689,6 @@ impl<M: Model> Component for Instance<M> {
         let f = Function::DeSerializeFmuState;
         let s = snapshot::deserialize::<M>(bytes, &M::description().guid)
             .map_err(|m| self.fail(f, &format!("the serialized state is rejected: {m}")))?;
-        // A state that decodes must also be one this FMU can be in: a model exactly when
-        // initialized, at the state's time (the checksum guards against damage, not against
-        // a state forged with a valid checksum).
-        let consistent = match (s.state, &s.model) {
-            (State::Instantiated | State::InitializationMode, None) => true,
-            (State::StepComplete | State::Terminated, Some(m)) => {
-                m.time() == s.last_successful_time
-            }
-            // After a failed step the model may be anywhere in it.
-            (State::Error, _) => true,
-            _ => false,
-        };
-        if !consistent || !s.last_successful_time.is_finite() {
-            return Err(self.fail(
-                f,
-                &format!(
-                    "the serialized state is rejected: its life-cycle state {} does not match \
-                     its content (a state this FMU cannot be in)",
-                    s.state
-                ),
-            ));
-        }
-        // It must also describe a valid configuration: its parameters pass the checks of
-        // fmi2ExitInitializationMode.
-        if s.model.is_some()
-            && let Err(m) = M::initialize(&s.vars, &s.experiment, &mut StepReport::default())
-        {
-            return Err(self.fail(
-                f,
-                &format!("the serialized state is rejected: its parameters are invalid: {m}"),
-            ));
-        }
         Ok(Box::new(s))
     }
 }

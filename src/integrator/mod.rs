@@ -17,8 +17,6 @@
 //! lines.
 
 use crate::variables::Num;
-use serde::{Deserialize, Serialize};
-use serde_with::serde_as;
 
 pub mod dopri5;
 pub mod events;
@@ -135,8 +133,9 @@ pub trait Hybrid<const N: usize>: Rhs<N> {
     fn next_mode(&mut self, t: f64, x: &mut [f64; N]) -> Result<Option<Transition>, StepError>;
 
     /// Chatter guard: events are coming too fast. Choose the physically plausible mode at
-    /// `(t, x)` and return its name; the rest of the step runs in it without events.
-    fn settle(&mut self, t: f64, x: &mut [f64; N]) -> &'static str;
+    /// `(t, x)` and return its name; the rest of the step runs in it without events. An error
+    /// (a table with `extrapolation_method = Error` left while deciding) fails the step.
+    fn settle(&mut self, t: f64, x: &mut [f64; N]) -> Result<&'static str, StepError>;
 }
 
 /// Runs the event iteration at `t` until the mode holds, recording each mode change in
@@ -172,7 +171,7 @@ pub fn decide_mode<S: Hybrid<N>, const N: usize>(
 ) -> Result<bool, StepError> {
     let settled = event_iteration(sys, t, x, report)?;
     if !settled {
-        guard(sys, t, x, report, "the event iteration did not settle");
+        guard(sys, t, x, report, "the event iteration did not settle")?;
     }
     Ok(settled)
 }
@@ -222,7 +221,7 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
                 *t = te;
                 solver.restart();
                 if !event_iteration(sys, *t, x, report)? {
-                    guard(sys, *t, x, report, "too many events in one step");
+                    guard(sys, *t, x, report, "too many events in one step")?;
                     detect = false;
                 }
                 g0 = sys.indicators(*t, x);
@@ -238,42 +237,12 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
 
 /// A hybrid system with its time, state and integrator: what a model keeps between
 /// communication points. Plain data, so that a model state is a copy.
-#[serde_as]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Simulation<S, const N: usize> {
     pub sys: S,
     pub t: f64,
-    #[serde_as(as = "[_; N]")]
     pub x: [f64; N],
     pub solver: Dopri5<N>,
-}
-
-impl<S: Hybrid<N>, const N: usize> Simulation<S, N> {
-    /// Decides the mode at the start ([`decide_mode`]); its changes are recorded in `report`.
-    pub fn start(&mut self, report: &mut StepReport) -> Result<(), String> {
-        report.clear();
-        decide_mode(&mut self.sys, self.t, &mut self.x, report).map_err(|e| e.message)?;
-        Ok(())
-    }
-
-    /// Integrates to `t_end` ([`advance`]). Restart the solver first when the system's inputs
-    /// or parameters changed.
-    pub fn step_to(&mut self, t_end: f64, report: &mut StepReport) -> Result<(), String> {
-        advance(
-            &mut self.sys,
-            &mut self.solver,
-            &mut self.t,
-            &mut self.x,
-            t_end,
-            report,
-        )
-        .map_err(|e| e.message)
-    }
-
-    /// Accepted and rejected integrator steps so far.
-    pub fn statistics(&self) -> (u64, u64) {
-        (self.solver.accepted, self.solver.rejected)
-    }
 }
 
 fn guard<S: Hybrid<N>, const N: usize>(
@@ -282,9 +251,10 @@ fn guard<S: Hybrid<N>, const N: usize>(
     x: &mut [f64; N],
     report: &mut StepReport,
     reason: &'static str,
-) {
-    let mode = sys.settle(t, x);
+) -> Result<(), StepError> {
+    let mode = sys.settle(t, x)?;
     report.chatter = Some(ChatterGuard { t, reason, mode });
+    Ok(())
 }
 
 #[cfg(test)]
@@ -327,10 +297,10 @@ mod tests {
             }
             Ok(None)
         }
-        fn settle(&mut self, _t: f64, x: &mut [f64; 2]) -> &'static str {
+        fn settle(&mut self, _t: f64, x: &mut [f64; 2]) -> Result<&'static str, StepError> {
             self.resting = true;
             *x = [0.0, 0.0];
-            "resting"
+            Ok("resting")
         }
     }
 

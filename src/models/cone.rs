@@ -10,9 +10,7 @@
 //! iteration (`Clutch::next_mode`), at the start of a step and at located events.
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::{
-    self, Dopri5, Hybrid, Indicators, Rhs, Simulation, StepReport, Transition,
-};
+use crate::integrator::{self, Dopri5, Hybrid, Indicators, Rhs, Simulation, Transition};
 use crate::model_description::{DefaultExperiment, Description, ModelInfo};
 use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
@@ -25,6 +23,7 @@ use crate::variables::{Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::friction_clutch::{self, FrictionClutch};
+use super::running::{self, LinkageStart, Running, System};
 use super::shared::{self, *};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -189,7 +188,7 @@ const NX: usize = 6;
 // The 2-D table makes one variant large (about 2 kB); boxing it would put the model state on
 // the heap, and that state must stay plain data (copied for FMU states, no allocation).
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Coefficients {
     Fixed { mu_k: f64, mu_s: f64 },
     Velocity { mu_k: Table1, mu_s: f64 },
@@ -199,8 +198,8 @@ enum Coefficients {
 
 impl Coefficients {
     /// Checks the rules of cone.md section 4 for the parameters `model` uses.
-    fn new(model: usize, v: &ConeVariables) -> Result<Coefficients, String> {
-        if model == 0 {
+    fn new(model: FrictionModel, v: &ConeVariables) -> Result<Coefficients, String> {
+        if model == FrictionModel::Fixed {
             let mu_k = positive("mu_kinetic", v.mu_kinetic)?;
             let mu_s = finite("mu_static", v.mu_static)?;
             greater("mu_static", mu_s, "mu_kinetic", mu_k)?;
@@ -234,7 +233,8 @@ impl Coefficients {
             Ok::<Table1, String>(table)
         };
         Ok(match model {
-            1 => {
+            // (Fixed returned above.)
+            FrictionModel::Fixed | FrictionModel::VelocityDependent => {
                 let mu_k = table1(speeds()?, "mu_kinetic_w_vector", &v.mu_kinetic_w_vector)?;
                 let mu_s = finite("mu_static", v.mu_static)?;
                 let n = mu_k.axis().breakpoints().len();
@@ -246,7 +246,7 @@ impl Coefficients {
                 )?;
                 Coefficients::Velocity { mu_k, mu_s }
             }
-            2 => {
+            FrictionModel::TemperatureDependent => {
                 let axis = temperatures()?;
                 let n = axis.breakpoints().len();
                 let mu_k = table1(axis, "mu_kinetic_T_vector", &v.mu_kinetic_T_vector)?;
@@ -259,7 +259,7 @@ impl Coefficients {
                 )?;
                 Coefficients::Temperature { mu_k, mu_s }
             }
-            _ => {
+            FrictionModel::TemperatureVelocityDependent => {
                 let (rows, cols) = (temperatures()?, speeds()?);
                 let mu_s = table1(rows, "mu_static_T_vector", &v.mu_static_T_vector)?;
                 let mu_k = Table2::new(
@@ -344,7 +344,7 @@ impl Coefficients {
 }
 
 /// The conserving-port shift linkage (cone.md section 7) in engaging coordinates.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct ShiftLinkage {
     /// `+1` (Positive) or `-1` (Negative): `x_e = dir * x`.
     dir: f64,
@@ -356,14 +356,7 @@ const RING_STOP: usize = 0;
 
 impl ShiftLinkage {
     fn new(v: &ConeVariables) -> Result<ShiftLinkage, String> {
-        let dir = match shared::item(
-            "linkage_travel_direction",
-            &LINKAGE_TRAVEL_DIRECTION,
-            v.linkage_travel_direction,
-        )? {
-            0 => 1.0,
-            _ => -1.0,
-        };
+        let dir = LinkageTravelDirection::parse(v.linkage_travel_direction)?.sign();
         let b = positive(
             "translational_viscous_coefficient",
             v.translational_viscous_coefficient,
@@ -404,7 +397,7 @@ impl ShiftLinkage {
 }
 
 /// Validated parameters.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     r_eff: f64,
@@ -416,6 +409,8 @@ struct Params {
     thermal: Option<ThermalMass>,
     /// The linkage of `shift_linkage_model = ConservingPort`.
     linkage: Option<ShiftLinkage>,
+    /// The clutch state at the start.
+    initial_state: InitialState,
 }
 
 /// Effective friction radius of the cone including its wedge factor (cone.md section 2,
@@ -428,13 +423,9 @@ impl Params {
     /// Checks every parameter this configuration uses; messages name parameter, value, rule.
     /// Parameters the configuration does not use are ignored (interface.md, "Both FMUs").
     fn new(v: &ConeVariables) -> Result<Params, String> {
-        let conserving = shared::item(
-            "shift_linkage_model",
-            &SHIFT_LINKAGE_MODEL,
-            v.shift_linkage_model,
-        )? == 1;
-        let model = shared::item("friction_model", &FRICTION_MODEL, v.friction_model)?;
-        shared::item("initial_state", &INITIAL_STATE, v.initial_state)?;
+        let linkage_model = ShiftLinkageModel::parse(v.shift_linkage_model)?;
+        let model = FrictionModel::parse(v.friction_model)?;
+        let initial_state = InitialState::parse(v.initial_state)?;
         let j_base = positive("J_B", v.J_B)?;
         let j_follower = positive("J_F", v.J_F)?;
         finite("w_B_start", v.w_B_start)?;
@@ -450,7 +441,7 @@ impl Params {
                 alpha = Num(alpha)
             ));
         }
-        let thermal = if model >= 2 {
+        let thermal = if model.thermal() {
             Some(ThermalMass {
                 heat_capacity: positive("thermal_mass", v.thermal_mass)?,
             })
@@ -466,11 +457,11 @@ impl Params {
             f_threshold: non_negative("F_threshold", v.F_threshold)?,
             c_visc: non_negative("c_visc", v.c_visc)?,
             thermal,
-            linkage: if conserving {
-                Some(ShiftLinkage::new(v)?)
-            } else {
-                None
+            linkage: match linkage_model {
+                ShiftLinkageModel::ConservingPort => Some(ShiftLinkage::new(v)?),
+                ShiftLinkageModel::PhysicalSignal => None,
             },
+            initial_state,
         })
     }
 }
@@ -495,6 +486,17 @@ impl Inputs {
             q_h: v.Q_H,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("tau_B", self.tau_b),
+            ("tau_F", self.tau_f),
+            ("N", self.n),
+            ("F_S", self.f_s),
+            ("Q_H", self.q_h),
+        ]
+    }
 }
 
 /// The discrete state: everything the event iteration decides and the right-hand side holds
@@ -515,7 +517,7 @@ struct Mode {
 }
 
 /// The clutch as a hybrid system: parameters, inputs of the step, and the mode.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Clutch {
     p: Params,
     u: Inputs,
@@ -584,31 +586,6 @@ impl Clutch {
     fn required_torque(&self) -> f64 {
         self.p.shafts.required_torque(self.u.tau_b, self.u.tau_f)
     }
-
-    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut ConeVariables) {
-        let q = self.quantities(t, x);
-        let locked = self.mode.clutch == ClutchMode::Locked;
-        v.w_B = x[W_B];
-        v.w_F = x[W_F];
-        v.phi_B = x[PHI_B];
-        v.phi_F = x[PHI_F];
-        v.w = q.w;
-        v.tau = q.tau;
-        v.tau_K = q.tau_k;
-        v.tau_S = q.tau_s;
-        v.F_N = q.f_n;
-        v.mode = self.mode.clutch.output();
-        v.locked = locked;
-        v.engaged = q.engaged;
-        v.P_loss = if locked {
-            0.0
-        } else {
-            (q.w * q.tau_k).abs() + self.p.c_visc * q.w * q.w
-        };
-        v.E_loss = x[E_LOSS];
-        v.T = x[TEMP];
-        v.X = self.p.linkage.map_or(0.0, |l| l.dir * q.x_e);
-    }
 }
 
 impl Rhs<NX> for Clutch {
@@ -676,6 +653,9 @@ impl HeldInputs<NX> for Clutch {
 }
 
 impl FrictionClutch<NX> for Clutch {
+    /// The linkage contact, the threshold state, the temperature and the slip-speed regions.
+    const DISCRETE_PARTS: usize = 4;
+
     /// Decides the first part of the discrete state other than the friction mode that does
     /// not hold at `(t, x)`. A table with `extrapolation_method = Error` fails here when its
     /// argument leaves the table.
@@ -808,7 +788,7 @@ impl Hybrid<NX> for Clutch {
         friction_clutch::next_mode(self, t, x)
     }
 
-    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> &'static str {
+    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> Result<&'static str, integrator::StepError> {
         friction_clutch::settle(self, t, x)
     }
 }
@@ -833,8 +813,91 @@ impl Clutch {
     }
 }
 
-/// A running Cone Clutch: the hybrid system, time, state and integrator. Plain data.
+/// The Cone's own part of the dynamic state ([`System::Discrete`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Discrete {
+    u: Inputs,
+    mode: Mode,
+    linkage: LinkageStart,
+}
+
+impl System<NX> for Clutch {
+    type Vars = ConeVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            mode: self.mode,
+            linkage: LinkageStart::of(&self.linkage_path),
+        }
+    }
+
+    /// The linkage contact must be a stop of this configuration's linkage, the table regions
+    /// regions of its tables.
+    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        let c = &self.p.coefficients;
+        running::stop(
+            "mode.stop",
+            d.mode.stop,
+            self.p.linkage.as_ref().map(|l| &l.linkage),
+        )?;
+        running::region(
+            "mode.seg_t",
+            d.mode.seg_t,
+            c.temperature_axis().map(|(a, _)| a),
+        )?;
+        running::region("mode.seg_w", d.mode.seg_w, c.speed_axis().map(|(a, _)| a))?;
+        let (t0, x_e0) = d.linkage.checked(t)?;
+        (self.u, self.mode) = (d.u, d.mode);
+        self.restart_linkage(t0, x_e0);
+        Ok(())
+    }
+
+    fn inputs(v: &ConeVariables) -> Inputs {
+        Inputs::new(v)
+    }
+
+    /// The discrete state at the start follows from the parameters and inputs: the linkage
+    /// contact, threshold and table regions silently, then the friction mode through the event
+    /// iteration (a Locked start that cannot hold unlocks at once; an Unlocked start at zero
+    /// slip may lock), which is logged.
+    fn prepare(&mut self, t: f64, x: &[f64; NX], v: &ConeVariables) -> Result<(), String> {
+        friction_clutch::settle_discrete(self, t, x).map_err(|e| e.message)?;
+        let x_e0 = self.p.linkage.map_or(0.0, |l| l.dir * v.delta_p_start);
+        self.restart_linkage(t, x_e0);
+        Ok(())
+    }
+
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut ConeVariables) {
+        let q = self.quantities(t, x);
+        let locked = self.mode.clutch == ClutchMode::Locked;
+        v.w_B = x[W_B];
+        v.w_F = x[W_F];
+        v.phi_B = x[PHI_B];
+        v.phi_F = x[PHI_F];
+        v.w = q.w;
+        v.tau = q.tau;
+        v.tau_K = q.tau_k;
+        v.tau_S = q.tau_s;
+        v.F_N = q.f_n;
+        v.mode = self.mode.clutch.output();
+        v.locked = locked;
+        v.engaged = q.engaged;
+        v.P_loss = if locked {
+            0.0
+        } else {
+            (q.w * q.tau_k).abs() + self.p.c_visc * q.w * q.w
+        };
+        v.E_loss = x[E_LOSS];
+        v.T = x[TEMP];
+        v.X = self.p.linkage.map_or(0.0, |l| l.dir * q.x_e);
+    }
+}
+
+/// A running Cone Clutch: the hybrid system, time, state and integrator. Plain data.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cone {
     sim: Simulation<Clutch, NX>,
 }
@@ -846,13 +909,9 @@ impl Model for Cone {
         &DESCRIPTION
     }
 
-    fn initialize(
-        v: &ConeVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<Cone, String> {
+    fn configure(v: &ConeVariables, experiment: &Experiment) -> Result<Cone, String> {
         let p = Params::new(v)?;
-        let locked = v.initial_state == 2;
+        let locked = p.initial_state == InitialState::Locked;
         if locked && v.w_B_start != v.w_F_start {
             return Err(format!(
                 "initial_state = Locked requires w_B_start ({}) to equal w_F_start ({})",
@@ -872,7 +931,7 @@ impl Model for Cone {
         let (w_tol, e_tol) = shaft_tolerances(rtol, v.w_B_start, v.w_F_start, v.J_B + v.J_F);
         let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * v.temperature_start];
         let in_norm = [false, false, true, true, true, p.thermal.is_some()];
-        let mut sim = Simulation {
+        let sim = Simulation {
             sys: Clutch {
                 p,
                 u: Inputs::new(v),
@@ -890,18 +949,6 @@ impl Model for Cone {
             x: [0.0, 0.0, v.w_B_start, v.w_F_start, 0.0, v.temperature_start],
             solver: Dopri5::new(rtol, atol, in_norm),
         };
-        // The discrete state at the start follows from the parameters and inputs: the linkage
-        // contact, threshold and table regions silently, then the friction mode through the
-        // event iteration (a Locked start that cannot hold unlocks at once; an Unlocked start
-        // at zero slip may lock), which is logged.
-        for _ in 0..4 {
-            let change = sim.sys.next_discrete(sim.t, &sim.x);
-            if change.map_err(|e| e.message)?.is_none() {
-                break;
-            }
-        }
-        sim.sys.restart_linkage(sim.t, x_e0);
-        sim.start(report)?;
         Ok(Cone { sim })
     }
 
@@ -911,25 +958,12 @@ impl Model for Cone {
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        v: &ConeVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
+    fn running(&self) -> &dyn Running<ConeVariables> {
+        &self.sim
     }
 
-    fn time(&self) -> f64 {
-        self.sim.t
-    }
-
-    fn write_outputs(&self, v: &mut ConeVariables) {
-        self.sim.sys.write_outputs(self.sim.t, &self.sim.x, v);
-    }
-
-    fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
+    fn running_mut(&mut self) -> &mut dyn Running<ConeVariables> {
+        &mut self.sim
     }
 }
 
@@ -958,14 +992,34 @@ mod tests {
     fn chatter_guard_locks_an_engaged_clutch_within_its_static_limit() {
         let mut c = clutch(ClutchMode::SlipPositive);
         let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0, 300.0];
-        assert_eq!(c.settle(0.0, &mut x), "Locked");
+        assert_eq!(c.settle(0.0, &mut x), Ok("Locked"));
         assert_eq!(x[W_B], x[W_F], "speeds merged");
         // Beyond the static limit (tau_req = J_F tau_B / J = 20 N.m > tau_S = 10.7 N.m) the
         // slip goes the way the torques drive it: F lags.
         let mut c = clutch(ClutchMode::SlipPositive);
         c.u.tau_b = 70.0;
         let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0, 300.0];
-        assert_eq!(c.settle(0.0, &mut x), "Slipping-");
+        assert_eq!(c.settle(0.0, &mut x), Ok("Slipping-"));
+    }
+
+    #[test]
+    fn chatter_guard_fails_the_step_where_the_state_left_an_error_table() {
+        // TemperatureDependent with extrapolation_method = Error, the temperature beyond
+        // temperature_vector [280, 320] K when the guard acts: the step fails with the table's
+        // message (the guard used to ignore it and leave the region stale).
+        let v = ConeVariables {
+            friction_model: 3,
+            extrapolation_method: 3,
+            ..ConeVariables::default()
+        };
+        let mut c = clutch(ClutchMode::SlipPositive);
+        c.p = Params::new(&v).unwrap();
+        let mut x = [0.0, 0.0, 100.0, 100.0 + 1e-4, 0.0, 400.0];
+        assert_eq!(
+            c.settle(0.0, &mut x).unwrap_err().message,
+            "at t = 0: T (400) is outside the range [280, 320] of temperature_vector \
+             (extrapolation_method = Error)"
+        );
     }
 
     #[test]

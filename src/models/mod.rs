@@ -6,6 +6,7 @@ pub mod dog;
 pub mod friction_clutch;
 #[cfg(any(test, feature = "panic-test"))]
 pub mod panicky;
+pub mod running;
 pub mod shared;
 
 use std::marker::PhantomData;

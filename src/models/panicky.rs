@@ -7,10 +7,9 @@
 //! it takes the Cone's place in [`super::instantiate`]. Such a library is for tests only
 //! (`scripts/build --panic-test`); the packed FMUs never hold one.
 
-use serde::{Deserialize, Serialize};
-
 use super::PANIC_TEST_MESSAGE;
 use super::cone::{Cone, ConeVariables};
+use super::running::Running;
 use crate::instance::{Experiment, Model};
 use crate::integrator::StepReport;
 use crate::model_description::Description;
@@ -19,7 +18,7 @@ use crate::model_description::Description;
 pub const TRIGGER: f64 = 13.0;
 
 /// The Cone, but a step with `tau_B = TRIGGER` panics inside the model.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone)]
 pub struct Panicky(Cone);
 
 impl Model for Panicky {
@@ -27,27 +26,20 @@ impl Model for Panicky {
     fn description() -> &'static Description<ConeVariables> {
         Cone::description()
     }
-    fn initialize(
-        v: &ConeVariables,
-        e: &Experiment,
-        r: &mut StepReport,
-    ) -> Result<Panicky, String> {
-        Cone::initialize(v, e, r).map(Panicky)
+    fn configure(v: &ConeVariables, e: &Experiment) -> Result<Panicky, String> {
+        Cone::configure(v, e).map(Panicky)
     }
     fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {
         self.0.retune(v)
     }
+    fn running(&self) -> &dyn Running<ConeVariables> {
+        self.0.running()
+    }
+    fn running_mut(&mut self) -> &mut dyn Running<ConeVariables> {
+        self.0.running_mut()
+    }
     fn do_step(&mut self, v: &ConeVariables, t_end: f64, r: &mut StepReport) -> Result<(), String> {
         assert!(v.tau_B != TRIGGER, "{PANIC_TEST_MESSAGE}");
         self.0.do_step(v, t_end, r)
-    }
-    fn time(&self) -> f64 {
-        self.0.time()
-    }
-    fn write_outputs(&self, v: &mut ConeVariables) {
-        self.0.write_outputs(v)
-    }
-    fn statistics(&self) -> (u64, u64) {
-        self.0.statistics()
     }
 }

@@ -15,9 +15,7 @@
 //! stops use `k_hard_stop` and `c_hard_stop`.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, StepReport, Transition,
-};
+use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
@@ -29,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::models::friction_clutch::{self, FrictionClutch};
+use crate::models::running::{self, LinkageStart, System};
 use crate::models::shared::{self, *};
 
 const PHI_R: usize = 0;
@@ -44,13 +43,13 @@ const NX: usize = 6;
 // The table makes one variant large; boxing it would put the model state on the heap, and that
 // state must stay plain data (copied for FMU states, no allocation).
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum MaxTorque {
     Constant(f64),
     Thermal { table: Table1, mass: ThermalMass },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     geometry: Geometry,
@@ -91,11 +90,8 @@ impl Params {
         } else {
             MaxTorque::Constant(positive("T_max_const", v.T_max_const)?)
         };
-        let conserving = shared::item(
-            "shift_linkage_model",
-            &SHIFT_LINKAGE_MODEL,
-            v.shift_linkage_model,
-        )? == 1;
+        let conserving =
+            ShiftLinkageModel::parse(v.shift_linkage_model)? == ShiftLinkageModel::ConservingPort;
         Ok(Params {
             shafts: shafts(v)?,
             geometry,
@@ -113,7 +109,7 @@ impl Params {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     x_s: f64,
@@ -130,6 +126,17 @@ impl Inputs {
             f_s: v.F_S,
             q_t: v.Q_T,
         }
+    }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 5] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("x_S", self.x_s),
+            ("F_S", self.f_s),
+            ("Q_T", self.q_t),
+        ]
     }
 }
 
@@ -201,8 +208,8 @@ struct Mode {
     side: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Clutch {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Clutch {
     p: Params,
     u: Inputs,
     mode: Mode,
@@ -342,6 +349,10 @@ impl HeldInputs<NX> for Clutch {
 }
 
 impl FrictionClutch<NX> for Clutch {
+    /// Before the teeth, blocked, the linkage contact, the lever region and the temperature
+    /// region.
+    const DISCRETE_PARTS: usize = 5;
+
     /// Decides the first part of the discrete state other than the friction mode that does
     /// not hold: linkage contact and blocking, lever region, temperature table region.
     fn next_discrete(&mut self, t: f64, x: &[f64; NX]) -> Result<Option<Transition>, StepError> {
@@ -484,87 +495,111 @@ impl Hybrid<NX> for Clutch {
         friction_clutch::next_mode(self, t, x)
     }
 
-    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> &'static str {
+    fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> Result<&'static str, StepError> {
         friction_clutch::settle(self, t, x)
     }
 }
 
 /// A running friction clutch approximation. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Approximation {
-    sim: Simulation<Clutch, NX>,
+pub(super) type Approximation = Simulation<Clutch, NX>;
+
+/// The friction clutch approximation with its parameters checked, at the start, before any
+/// decision.
+pub(super) fn configure(
+    v: &DogVariables,
+    experiment: &Experiment,
+) -> Result<Approximation, String> {
+    let p = Params::new(v)?;
+    let locked = InitialState::parse(v.initial_state)? == InitialState::Locked;
+    let (w_r, w_h) = start_speeds(v, locked)?;
+    let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
+    let temperature = positive("temperature_start", v.temperature_start)?;
+    let thermal = matches!(p.max_torque, MaxTorque::Thermal { .. });
+    let rtol = experiment.tolerance;
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temperature];
+    let x_e0 = p.geometry.dir * v.delta_p_start;
+    Ok(Simulation {
+        sys: Clutch {
+            p,
+            u: Inputs::new(v),
+            mode: Mode {
+                clutch: if locked {
+                    ClutchMode::Locked
+                } else {
+                    ClutchMode::slipping(w_h - w_r)
+                },
+                in_band: locked || (w_h - w_r).abs() <= v.w_tol,
+                lever: Lever::Clear,
+                seg_t: 0,
+                stop: None,
+                blocked: false,
+                before_teeth: true,
+                side: 1.0,
+            },
+            linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
+        },
+        t: experiment.start_time,
+        x: [0.0, phi_h, w_r, w_h, 0.0, temperature],
+        solver: Dopri5::new(rtol, atol, [false, false, true, true, true, thermal]),
+    })
 }
 
-impl Approximation {
-    pub fn new(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<Approximation, String> {
-        let p = Params::new(v)?;
-        let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
-        let (w_r, w_h) = start_speeds(v, locked)?;
-        let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
-        let temperature = positive("temperature_start", v.temperature_start)?;
-        let thermal = matches!(p.max_torque, MaxTorque::Thermal { .. });
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-        let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temperature];
-        let x_e0 = p.geometry.dir * v.delta_p_start;
-        let mut sim = Simulation {
-            sys: Clutch {
-                p,
-                u: Inputs::new(v),
-                mode: Mode {
-                    clutch: if locked {
-                        ClutchMode::Locked
-                    } else {
-                        ClutchMode::slipping(w_h - w_r)
-                    },
-                    in_band: locked || (w_h - w_r).abs() <= v.w_tol,
-                    lever: Lever::Clear,
-                    seg_t: 0,
-                    stop: None,
-                    blocked: false,
-                    before_teeth: true,
-                    side: 1.0,
-                },
-                linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
-            },
-            t: experiment.start_time,
-            x: [0.0, phi_h, w_r, w_h, 0.0, temperature],
-            solver: Dopri5::new(rtol, atol, [false, false, true, true, true, thermal]),
-        };
-        // The lever, linkage and table state follow from the start silently; the friction
-        // mode through the logged event iteration.
-        for _ in 0..6 {
-            let change = sim.sys.next_discrete(sim.t, &sim.x);
-            if change.map_err(|e| e.message)?.is_none() {
-                break;
-            }
+/// The friction clutch approximation's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Discrete {
+    u: Inputs,
+    mode: Mode,
+    linkage: LinkageStart,
+}
+
+impl System<NX> for Clutch {
+    type Vars = DogVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            mode: self.mode,
+            linkage: LinkageStart::of(&self.linkage_path),
         }
-        sim.sys.restart_linkage(sim.t, x_e0);
-        sim.start(report)?;
-        Ok(Approximation { sim })
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
+    /// The linkage contact must be a stop of the conserving port's linkage in use (blocking
+    /// stop up or down; none without the port), the temperature region one of its table.
+    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        let m = &d.mode;
+        let linkage = self.p.port.as_ref().map(|port| port.linkage(m.blocked));
+        running::stop("mode.stop", m.stop, linkage)?;
+        let table = match &self.p.max_torque {
+            MaxTorque::Thermal { table, .. } => Some(table.axis()),
+            MaxTorque::Constant(_) => None,
+        };
+        running::region("mode.seg_t", m.seg_t, table)?;
+        running::sign("mode.side", m.side)?;
+        let (t0, x_e0) = d.linkage.checked(t)?;
+        (self.u, self.mode) = (d.u, d.mode);
+        self.linkage_path = (t0, Trajectory::at_rest(x_e0));
+        self.restart_linkage(t0, x_e0);
+        Ok(())
     }
 
-    pub fn time(&self) -> f64 {
-        self.sim.t
+    fn inputs(v: &DogVariables) -> Inputs {
+        Inputs::new(v)
     }
 
-    pub fn write_outputs(&self, v: &mut DogVariables) {
-        let (c, x) = (&self.sim.sys, &self.sim.x);
-        let q = c.quantities(self.sim.t, x);
-        let locked = c.mode.clutch == ClutchMode::Locked;
+    /// The lever, linkage and table state follow from the start silently; the friction mode
+    /// through the logged event iteration.
+    fn prepare(&mut self, t: f64, x: &[f64; NX], v: &DogVariables) -> Result<(), String> {
+        friction_clutch::settle_discrete(self, t, x).map_err(|e| e.message)?;
+        self.restart_linkage(t, self.p.geometry.dir * v.delta_p_start);
+        Ok(())
+    }
+
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
+        let q = self.quantities(t, x);
+        let locked = self.mode.clutch == ClutchMode::Locked;
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
@@ -572,20 +607,16 @@ impl Approximation {
         v.w = q.w;
         v.dphi = x[PHI_H] - x[PHI_R];
         v.tau = q.tau;
-        v.X = c.p.geometry.dir * q.x_e;
+        v.X = self.p.geometry.dir * q.x_e;
         v.engaged = q.tau_max > 0.0;
         v.locked = locked;
-        v.mode = c.mode.clutch.output();
+        v.mode = self.mode.clutch.output();
         // dog.md section 3: the tooth contact force f T_max / r; with the conserving port
         // plus the force of the stop the linkage rests against **[decision]**.
-        v.F_linkage = q.tau_max / c.p.teeth_mean_radius + q.f_stop;
+        v.F_linkage = q.tau_max / self.p.teeth_mean_radius + q.f_stop;
         v.P_loss = if locked { 0.0 } else { (q.w * q.tau_max).abs() };
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-    }
-
-    pub fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
     }
 }
 

@@ -15,14 +15,13 @@ mod port;
 pub mod two_mode;
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::StepReport;
 use crate::model_description::{DefaultExperiment, Description, ModelInfo};
 use crate::model_variables;
 use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
 use crate::variables::{EnumType, Meta, Num};
-use serde::{Deserialize, Serialize};
 
+use super::running::Running;
 use super::shared::{self, *};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -60,8 +59,59 @@ pub static TWO_MODE_SHIFT_LINKAGE_MODEL: EnumType = EnumType {
     ],
 };
 
-/// Ring-hub clearance plus tooth height: the fully engaged linkage position.
-const FULL_ENGAGEMENT: f64 = 0.003 + 0.01;
+/// `torque_transmission_model` ([`TORQUE_TRANSMISSION_MODEL`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TorqueTransmissionModel {
+    TwoMode,
+    FrictionClutchApproximation,
+    DynamicWithBacklash,
+    DynamicModal,
+}
+
+impl TorqueTransmissionModel {
+    fn parse(value: i32) -> Result<TorqueTransmissionModel, String> {
+        use TorqueTransmissionModel::*;
+        let all = [
+            TwoMode,
+            FrictionClutchApproximation,
+            DynamicWithBacklash,
+            DynamicModal,
+        ];
+        shared::parse(
+            "torque_transmission_model",
+            &TORQUE_TRANSMISSION_MODEL,
+            value,
+            all,
+        )
+    }
+}
+
+/// `two_mode_shift_linkage_model` ([`TWO_MODE_SHIFT_LINKAGE_MODEL`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TwoModeShiftLinkageModel {
+    LogicControlled,
+    PhysicalSignal,
+}
+
+impl TwoModeShiftLinkageModel {
+    fn parse(value: i32) -> Result<TwoModeShiftLinkageModel, String> {
+        use TwoModeShiftLinkageModel::*;
+        shared::parse(
+            "two_mode_shift_linkage_model",
+            &TWO_MODE_SHIFT_LINKAGE_MODEL,
+            value,
+            [LogicControlled, PhysicalSignal],
+        )
+    }
+}
+
+/// Default `ring_hub_backlash`: the clearance when disengaged.
+const RING_HUB_BACKLASH: f64 = 0.003;
+/// Default `tooth_height`.
+const TOOTH_HEIGHT: f64 = 0.01;
+/// The fully engaged linkage position of the defaults, ring-hub clearance plus tooth height
+/// (the default of `x_S`).
+const FULL_ENGAGEMENT: f64 = RING_HUB_BACKLASH + TOOTH_HEIGHT;
 
 model_variables! {
     /// Every variable of Dog.fmu (`interface.md`), in value-reference order.
@@ -149,9 +199,9 @@ model_variables! {
         /// Abstract shift linkage control (TwoMode)
         two_mode_shift_linkage_model: i32 = 1, Meta::enum_parameter(&TWO_MODE_SHIFT_LINKAGE_MODEL);
         /// Tooth height
-        tooth_height: f64 = 0.01, Meta::parameter(&LENGTH);
+        tooth_height: f64 = TOOTH_HEIGHT, Meta::parameter(&LENGTH);
         /// Ring-hub clearance when disengaged
-        ring_hub_backlash: f64 = 0.003, Meta::parameter(&LENGTH);
+        ring_hub_backlash: f64 = RING_HUB_BACKLASH, Meta::parameter(&LENGTH);
         /// Shift linkage control (FrictionClutchApproximation, DynamicWithBacklash)
         shift_linkage_model: i32 = 1, Meta::enum_parameter(&SHIFT_LINKAGE_MODEL);
         /// Hard stop at the back of the shift linkage (conserving port)
@@ -242,7 +292,7 @@ fn start_speeds(v: &DogVariables, locked: bool) -> Result<(f64, f64), String> {
 
 /// Shift linkage geometry (dog.md section 1), along the engaging direction `x_e = dir x`:
 /// 0 fully disengaged, `g` where the teeth start to overlap, `g + h` fully engaged.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Geometry {
     /// `+1` (Positive) or `-1` (Negative).
     dir: f64,
@@ -257,14 +307,7 @@ struct Geometry {
 impl Geometry {
     /// Checks `h > z > 0` and `g > 0` (dog.md section 1).
     fn new(v: &DogVariables) -> Result<Geometry, String> {
-        let dir = match shared::item(
-            "linkage_travel_direction",
-            &LINKAGE_TRAVEL_DIRECTION,
-            v.linkage_travel_direction,
-        )? {
-            0 => 1.0,
-            _ => -1.0,
-        };
+        let dir = LinkageTravelDirection::parse(v.linkage_travel_direction)?.sign();
         let g = positive("ring_hub_backlash", v.ring_hub_backlash)?;
         let h = positive("tooth_height", v.tooth_height)?;
         let z = positive("overlap_length_threshold", v.overlap_length_threshold)?;
@@ -280,9 +323,12 @@ impl Geometry {
 
 /// The running model, one variant per torque transmission model. Plain data (the variants
 /// differ in size, and boxing them would put the model state on the heap).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dog(Transmission);
+
 #[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Dog {
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Transmission {
     TwoMode(two_mode::TwoMode),
     Approximation(approximation::Approximation),
     Backlash(backlash::DynamicBacklash),
@@ -296,25 +342,19 @@ impl Model for Dog {
         &DESCRIPTION
     }
 
-    fn initialize(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<Dog, String> {
-        match shared::item(
-            "torque_transmission_model",
-            &TORQUE_TRANSMISSION_MODEL,
-            v.torque_transmission_model,
-        )? {
-            0 => Ok(Dog::TwoMode(two_mode::TwoMode::new(v, experiment, report)?)),
-            1 => Ok(Dog::Approximation(approximation::Approximation::new(
-                v, experiment, report,
-            )?)),
-            2 => Ok(Dog::Backlash(backlash::DynamicBacklash::new(
-                v, experiment, report,
-            )?)),
-            _ => Ok(Dog::Modal(modal::DynamicModal::new(v, experiment, report)?)),
-        }
+    fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dog, String> {
+        use TorqueTransmissionModel::*;
+        let model = match TorqueTransmissionModel::parse(v.torque_transmission_model)? {
+            TwoMode => Transmission::TwoMode(two_mode::configure(v, experiment)?),
+            FrictionClutchApproximation => {
+                Transmission::Approximation(approximation::configure(v, experiment)?)
+            }
+            DynamicWithBacklash => {
+                Transmission::Backlash(backlash::DynamicBacklash::configure(v, experiment)?)
+            }
+            DynamicModal => Transmission::Modal(modal::configure(v, experiment)?),
+        };
+        Ok(Dog(model))
     }
 
     fn retune(&mut self, _v: &DogVariables) -> Result<(), String> {
@@ -322,44 +362,21 @@ impl Model for Dog {
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        match self {
-            Dog::TwoMode(m) => m.do_step(v, t_end, report),
-            Dog::Approximation(m) => m.do_step(v, t_end, report),
-            Dog::Backlash(m) => m.do_step(v, t_end, report),
-            Dog::Modal(m) => m.do_step(v, t_end, report),
+    fn running(&self) -> &dyn Running<DogVariables> {
+        match &self.0 {
+            Transmission::TwoMode(m) => m,
+            Transmission::Approximation(m) => m,
+            Transmission::Backlash(m) => m,
+            Transmission::Modal(m) => m,
         }
     }
 
-    fn time(&self) -> f64 {
-        match self {
-            Dog::TwoMode(m) => m.time(),
-            Dog::Approximation(m) => m.time(),
-            Dog::Backlash(m) => m.time(),
-            Dog::Modal(m) => m.time(),
-        }
-    }
-
-    fn write_outputs(&self, v: &mut DogVariables) {
-        match self {
-            Dog::TwoMode(m) => m.write_outputs(v),
-            Dog::Approximation(m) => m.write_outputs(v),
-            Dog::Backlash(m) => m.write_outputs(v),
-            Dog::Modal(m) => m.write_outputs(v),
-        }
-    }
-
-    fn statistics(&self) -> (u64, u64) {
-        match self {
-            Dog::TwoMode(m) => m.statistics(),
-            Dog::Approximation(m) => m.statistics(),
-            Dog::Backlash(m) => m.statistics(),
-            Dog::Modal(m) => m.statistics(),
+    fn running_mut(&mut self) -> &mut dyn Running<DogVariables> {
+        match &mut self.0 {
+            Transmission::TwoMode(m) => m,
+            Transmission::Approximation(m) => m,
+            Transmission::Backlash(m) => m,
+            Transmission::Modal(m) => m,
         }
     }
 }

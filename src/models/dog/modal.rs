@@ -22,15 +22,14 @@
 //! linkage's own friction is not part of them.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, StepReport, Transition,
-};
+use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, shafts, start_speeds};
+use crate::models::running::{self, LinkageStart, System};
 use crate::models::shared::*;
 
 const PHI_R: usize = 0;
@@ -41,14 +40,14 @@ const E_LOSS: usize = 4;
 const NX: usize = 5;
 
 /// The linkage of each mode: its friction and the stops that can touch it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Linkages {
     disengaged: Linkage,
     blocked: Linkage,
     engaged: Linkage,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     geometry: Geometry,
@@ -106,7 +105,7 @@ impl Params {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     f_s: f64,
@@ -119,6 +118,15 @@ impl Inputs {
             tau_h: v.tau_H,
             f_s: v.F_S,
         }
+    }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 3] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("F_S", self.f_s),
+        ]
     }
 }
 
@@ -166,8 +174,8 @@ struct Mode {
     before_teeth: bool,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Clutch {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Clutch {
     p: Params,
     u: Inputs,
     mode: Mode,
@@ -177,8 +185,13 @@ struct Clutch {
 
 impl Clutch {
     fn linkage(&self) -> Option<&Linkage> {
+        self.linkage_in(self.mode.phase)
+    }
+
+    /// The linkage of `phase`: its friction and the stops that can touch it.
+    fn linkage_in(&self, phase: Phase) -> Option<&Linkage> {
         let l = &self.p.linkages;
-        match self.mode.phase {
+        match phase {
             Phase::Disengaged => Some(&l.disengaged),
             Phase::Blocked => Some(&l.blocked),
             Phase::StaticContact => None,
@@ -410,94 +423,109 @@ impl Hybrid<NX> for Clutch {
     /// Every phase change moves the linkage or the speeds away from its boundary, so the
     /// event iteration settles; should it not, the remaining parts of the discrete state (the
     /// stop the linkage touches) are still decided, and the phase kept.
-    fn settle(&mut self, t: f64, _x: &mut [f64; NX]) -> &'static str {
+    fn settle(&mut self, t: f64, _x: &mut [f64; NX]) -> Result<&'static str, StepError> {
         let x_e = self.x_e(t);
         if let Some(l) = self.linkage() {
             self.mode.stop = l.contact_at(x_e, self.f_e());
         }
         self.restart_linkage(t, x_e);
-        self.mode.phase.name()
+        Ok(self.mode.phase.name())
     }
 }
 
 /// A running dynamic modal Dog Clutch. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DynamicModal {
-    sim: Simulation<Clutch, NX>,
+pub(super) type DynamicModal = Simulation<Clutch, NX>;
+
+/// The dynamic modal clutch with its parameters checked, at the start, before any decision.
+pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<DynamicModal, String> {
+    let p = Params::new(v)?;
+    let (w_r, w_h) = start_speeds(v, false)?;
+    let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
+    let rtol = experiment.tolerance;
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    let x_e0 = p.geometry.dir * v.delta_p_start;
+    Ok(Simulation {
+        sys: Clutch {
+            p,
+            u: Inputs::new(v),
+            mode: Mode {
+                phase: Phase::Disengaged,
+                slow: (w_h - w_r).abs() < p.w_threshold,
+                side: 1.0,
+                stop: None,
+                before_teeth: x_e0 < p.geometry.g,
+            },
+            linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
+        },
+        t: experiment.start_time,
+        x: [0.0, phi_h, w_r, w_h, 0.0],
+        solver: Dopri5::new(
+            rtol,
+            [0.0, 0.0, w_tol, w_tol, e_tol],
+            [false, false, true, true, true],
+        ),
+    })
 }
 
-impl DynamicModal {
-    pub fn new(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<DynamicModal, String> {
-        let p = Params::new(v)?;
-        let (w_r, w_h) = start_speeds(v, false)?;
-        let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-        let x_e0 = p.geometry.dir * v.delta_p_start;
-        let mut sim = Simulation {
-            sys: Clutch {
-                p,
-                u: Inputs::new(v),
-                mode: Mode {
-                    phase: Phase::Disengaged,
-                    slow: (w_h - w_r).abs() < p.w_threshold,
-                    side: 1.0,
-                    stop: None,
-                    before_teeth: x_e0 < p.geometry.g,
-                },
-                linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
-            },
-            t: experiment.start_time,
-            x: [0.0, phi_h, w_r, w_h, 0.0],
-            solver: Dopri5::new(
-                rtol,
-                [0.0, 0.0, w_tol, w_tol, e_tol],
-                [false, false, true, true, true],
-            ),
-        };
-        sim.sys.restart_linkage(sim.t, x_e0);
-        sim.start(report)?;
-        Ok(DynamicModal { sim })
+/// The dynamic modal clutch's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Discrete {
+    u: Inputs,
+    mode: Mode,
+    linkage: LinkageStart,
+}
+
+impl System<NX> for Clutch {
+    type Vars = DogVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            mode: self.mode,
+            linkage: LinkageStart::of(&self.linkage_path),
+        }
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
+    /// The linkage contact must be a stop of the phase's linkage (none in static contact,
+    /// where the block holds the linkage).
+    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        let (t0, x_e0) = d.linkage.checked(t)?;
+        running::sign("mode.side", d.mode.side)?;
+        running::stop("mode.stop", d.mode.stop, self.linkage_in(d.mode.phase))?;
+        (self.u, self.mode) = (d.u, d.mode);
+        self.restart_linkage(t0, x_e0);
+        Ok(())
     }
 
-    pub fn time(&self) -> f64 {
-        self.sim.t
+    fn inputs(v: &DogVariables) -> Inputs {
+        Inputs::new(v)
     }
 
-    pub fn write_outputs(&self, v: &mut DogVariables) {
-        let (c, x, t) = (&self.sim.sys, &self.sim.x, self.sim.t);
-        let engaged = c.mode.phase == Phase::Engaged;
+    /// The linkage's trajectory from its start position; the mode through the logged event
+    /// iteration.
+    fn prepare(&mut self, t: f64, _x: &[f64; NX], v: &DogVariables) -> Result<(), String> {
+        self.restart_linkage(t, self.p.geometry.dir * v.delta_p_start);
+        Ok(())
+    }
+
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
+        let engaged = self.mode.phase == Phase::Engaged;
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
         v.phi_H = x[PHI_H];
         v.w = x[W_H] - x[W_R];
         v.dphi = x[PHI_H] - x[PHI_R];
-        v.tau = if engaged { c.required_torque() } else { 0.0 };
-        v.X = c.p.geometry.dir * c.x_e(t);
+        v.tau = if engaged { self.required_torque() } else { 0.0 };
+        v.X = self.p.geometry.dir * self.x_e(t);
         v.engaged = engaged;
         v.locked = engaged;
-        v.mode = c.mode.phase.number();
-        v.F_linkage = c.stop_force(t);
+        v.mode = self.mode.phase.number();
+        v.F_linkage = self.stop_force(t);
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
         v.T = v.temperature_start;
-    }
-
-    pub fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
     }
 }

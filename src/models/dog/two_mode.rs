@@ -8,14 +8,13 @@
 //! conserving angular momentum; the impact loss goes to `E_loss`.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, StepReport, Transition,
-};
+use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::shafts::Shafts;
 use serde::{Deserialize, Serialize};
 
-use super::{DogVariables, Geometry, TWO_MODE_SHIFT_LINKAGE_MODEL, shafts, start_speeds};
-use crate::models::shared::{self, HeldInputs, finite, positive, shaft_tolerances, step_held};
+use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shafts, start_speeds};
+use crate::models::running::{self, System};
+use crate::models::shared::{HeldInputs, finite, positive, shaft_tolerances};
 
 const PHI_R: usize = 0;
 const PHI_H: usize = 1;
@@ -25,7 +24,7 @@ const E_LOSS: usize = 4;
 const NX: usize = 5;
 
 /// How the engagement is commanded.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Command {
     /// `S > 0.5`.
     Logic,
@@ -33,7 +32,7 @@ enum Command {
     Position(Geometry),
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     w_threshold: f64,
@@ -45,11 +44,8 @@ struct Params {
 
 impl Params {
     fn new(v: &DogVariables) -> Result<Params, String> {
-        let logic = shared::item(
-            "two_mode_shift_linkage_model",
-            &TWO_MODE_SHIFT_LINKAGE_MODEL,
-            v.two_mode_shift_linkage_model,
-        )? == 0;
+        let logic = TwoModeShiftLinkageModel::parse(v.two_mode_shift_linkage_model)?
+            == TwoModeShiftLinkageModel::LogicControlled;
         let command = if logic {
             Command::Logic
         } else {
@@ -68,7 +64,7 @@ impl Params {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     s: f64,
@@ -84,11 +80,21 @@ impl Inputs {
             x_s: v.x_S,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 4] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("S", self.s),
+            ("x_S", self.x_s),
+        ]
+    }
 }
 
 /// The clutch as a hybrid system: its discrete state is whether the teeth are engaged.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Clutch {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Clutch {
     p: Params,
     u: Inputs,
     engaged: bool,
@@ -165,84 +171,92 @@ impl Hybrid<NX> for Clutch {
     }
 
     /// One event at most per command: chatter cannot happen; keep the mode.
-    fn settle(&mut self, _t: f64, _x: &mut [f64; NX]) -> &'static str {
-        name(self.engaged)
+    fn settle(&mut self, _t: f64, _x: &mut [f64; NX]) -> Result<&'static str, StepError> {
+        Ok(name(self.engaged))
     }
 }
 
 /// A running two-mode Dog Clutch. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TwoMode {
-    sim: Simulation<Clutch, NX>,
+pub(super) type TwoMode = Simulation<Clutch, NX>;
+
+/// The two-mode clutch with its parameters checked, at the start, before any decision.
+pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<TwoMode, String> {
+    let p = Params::new(v)?;
+    let (w_r, w_h) = start_speeds(v, false)?;
+    let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
+    let rtol = experiment.tolerance;
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    Ok(Simulation {
+        sys: Clutch {
+            p,
+            u: Inputs::new(v),
+            engaged: false,
+            side: 1.0,
+        },
+        t: experiment.start_time,
+        x: [0.0, phi_h, w_r, w_h, 0.0],
+        solver: Dopri5::new(
+            rtol,
+            [0.0, 0.0, w_tol, w_tol, e_tol],
+            [false, false, true, true, true],
+        ),
+    })
 }
 
-impl TwoMode {
-    pub fn new(
-        v: &DogVariables,
-        experiment: &Experiment,
-        report: &mut StepReport,
-    ) -> Result<TwoMode, String> {
-        let p = Params::new(v)?;
-        let (w_r, w_h) = start_speeds(v, false)?;
-        let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-        let mut sim = Simulation {
-            sys: Clutch {
-                p,
-                u: Inputs::new(v),
-                engaged: false,
-                side: 1.0,
-            },
-            t: experiment.start_time,
-            x: [0.0, phi_h, w_r, w_h, 0.0],
-            solver: Dopri5::new(
-                rtol,
-                [0.0, 0.0, w_tol, w_tol, e_tol],
-                [false, false, true, true, true],
-            ),
-        };
-        sim.start(report)?;
-        Ok(TwoMode { sim })
+/// The two-mode clutch's own part of the dynamic state ([`System::Discrete`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Discrete {
+    u: Inputs,
+    engaged: bool,
+    side: f64,
+}
+
+impl System<NX> for Clutch {
+    type Vars = DogVariables;
+    type Discrete = Discrete;
+
+    fn discrete(&self) -> Discrete {
+        Discrete {
+            u: self.u,
+            engaged: self.engaged,
+            side: self.side,
+        }
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        step_held(&mut self.sim, Inputs::new(v), t_end, report)
+    fn install(&mut self, d: &Discrete, _t: f64) -> Result<(), String> {
+        running::held_inputs(&d.u.named())?;
+        running::sign("side", d.side)?;
+        (self.u, self.engaged, self.side) = (d.u, d.engaged, d.side);
+        Ok(())
     }
 
-    pub fn time(&self) -> f64 {
-        self.sim.t
+    fn inputs(v: &DogVariables) -> Inputs {
+        Inputs::new(v)
     }
 
-    pub fn write_outputs(&self, v: &mut DogVariables) {
-        let (c, x) = (&self.sim.sys, &self.sim.x);
+    fn write_outputs(&self, _t: f64, x: &[f64; NX], v: &mut DogVariables) {
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
         v.phi_H = x[PHI_H];
         v.w = x[W_H] - x[W_R];
         v.dphi = x[PHI_H] - x[PHI_R];
-        v.tau = if c.engaged { c.required_torque() } else { 0.0 };
-        v.X = match c.p.command {
-            Command::Logic if c.engaged => c.p.full_engagement,
-            Command::Logic => 0.0,
-            Command::Position(_) => c.u.x_s,
+        v.tau = if self.engaged {
+            self.required_torque()
+        } else {
+            0.0
         };
-        v.engaged = c.engaged;
-        v.locked = c.engaged;
-        v.mode = i32::from(c.engaged);
+        v.X = match self.p.command {
+            Command::Logic if self.engaged => self.p.full_engagement,
+            Command::Logic => 0.0,
+            Command::Position(_) => self.u.x_s,
+        };
+        v.engaged = self.engaged;
+        v.locked = self.engaged;
+        v.mode = i32::from(self.engaged);
         v.F_linkage = 0.0;
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
-        v.T = c.p.temperature_start;
-    }
-
-    pub fn statistics(&self) -> (u64, u64) {
-        self.sim.statistics()
+        v.T = self.p.temperature_start;
     }
 }

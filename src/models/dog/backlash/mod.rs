@@ -50,13 +50,15 @@ use crate::variables::Num;
 
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
-use crate::models::shared::{self, *};
+use crate::integrator::dopri5::Memory;
+use crate::models::running::{self, Running, decode, encode, finite as check_finite};
+use crate::models::shared::*;
 
 /// Passes of the decision at one instant (each changes one part of the discrete state).
 const MAX_PASSES: usize = 10;
 
 /// The conserving-port linkage with the tooth-tooth friction on it.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Port {
     linkage: ConservingPort,
     /// `tooth_to_tooth_kinetic_friction_coefficient / teeth_mean_radius`: the Coulomb force on
@@ -87,7 +89,7 @@ impl Port {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Params {
     shafts: Shafts,
     geometry: Geometry,
@@ -100,11 +102,8 @@ struct Params {
 
 impl Params {
     fn new(v: &DogVariables) -> Result<Params, String> {
-        let conserving = shared::item(
-            "shift_linkage_model",
-            &SHIFT_LINKAGE_MODEL,
-            v.shift_linkage_model,
-        )? == 1;
+        let conserving =
+            ShiftLinkageModel::parse(v.shift_linkage_model)? == ShiftLinkageModel::ConservingPort;
         let shafts = shafts(v)?;
         let geometry = Geometry::new(v)?;
         let teeth = positive("teeth_count", v.teeth_count)?;
@@ -220,6 +219,16 @@ impl Inputs {
             f_s: v.F_S,
         }
     }
+
+    /// By variable name, for the checks of a saved state.
+    fn named(&self) -> [(&'static str, f64); 4] {
+        [
+            ("tau_R", self.tau_r),
+            ("tau_H", self.tau_h),
+            ("x_S", self.x_s),
+            ("F_S", self.f_s),
+        ]
+    }
 }
 
 /// The teeth's discrete state.
@@ -246,7 +255,7 @@ impl Mode {
 }
 
 /// The conserving-port linkage's state.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct LinkState {
     x_e: f64,
     /// The stop the linkage touches (an index into the linkage in use).
@@ -273,8 +282,31 @@ struct State {
     e_loss: f64,
 }
 
+/// The dynamic state of the backlash model: everything but its parameters.
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    u: Inputs,
+    mode: Mode,
+    region: Region,
+    link: SavedLink,
+    t: f64,
+    s: State,
+}
+
+/// The linkage's state without its integrator's settings (which follow from the parameters).
+#[derive(Serialize, Deserialize)]
+struct SavedLink {
+    x_e: f64,
+    stop: Touching,
+    raised: bool,
+    before_teeth: bool,
+    fast: bool,
+    side: f64,
+    solver: Memory<2>,
+}
+
 /// A running dynamic-with-backlash Dog Clutch. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DynamicBacklash {
     p: Params,
     u: Inputs,
@@ -288,13 +320,13 @@ pub struct DynamicBacklash {
 }
 
 impl DynamicBacklash {
-    pub fn new(
+    /// The backlash model with its parameters checked, at the start, before any decision.
+    pub(super) fn configure(
         v: &DogVariables,
         experiment: &Experiment,
-        report: &mut StepReport,
     ) -> Result<DynamicBacklash, String> {
         let p = Params::new(v)?;
-        let locked = shared::item("initial_state", &INITIAL_STATE, v.initial_state)? == 1;
+        let locked = InitialState::parse(v.initial_state)? == InitialState::Locked;
         let dphi = finite("delta_phi_start", v.delta_phi_start)?;
         // Engaged at the start does not need equal speeds here (the teeth have play).
         let (w_r, w_h) = start_speeds(v, false)?;
@@ -339,7 +371,7 @@ impl DynamicBacklash {
             Mode::Disengaged
         };
         let rtol = experiment.tolerance;
-        let mut m = DynamicBacklash {
+        let m = DynamicBacklash {
             p,
             u: Inputs::new(v),
             mode,
@@ -363,8 +395,6 @@ impl DynamicBacklash {
                 e_loss: 0.0,
             },
         };
-        report.clear();
-        m.decide(report);
         Ok(m)
     }
 
@@ -584,44 +614,6 @@ impl DynamicBacklash {
         })
     }
 
-    pub fn do_step(
-        &mut self,
-        v: &DogVariables,
-        t_end: f64,
-        report: &mut StepReport,
-    ) -> Result<(), String> {
-        report.clear();
-        self.u = Inputs::new(v);
-        self.redecide_regime();
-        self.decide(report);
-        let (a, a_c) = self.accelerations();
-        let mut pieces = 0;
-        while self.t < t_end {
-            pieces += 1;
-            if pieces > MAX_PIECES {
-                return Err(format!(
-                    "at t = {}: more than {MAX_PIECES} pieces of motion within one step to \
-                     t = {t_end} (the teeth passing by, the linkage's contacts): the \
-                     communication step is far too long; use shorter steps",
-                    Num(self.t),
-                    t_end = Num(t_end)
-                ));
-            }
-            let left = t_end - self.t;
-            let h = match self.mode {
-                Mode::Engaged { .. } => self.step_latched(left, a, report)?,
-                _ => self.step_unlatched(left, a),
-            };
-            // The centre of mass has no events: it is advanced over each piece as it comes.
-            let s = &mut self.s;
-            s.phi_c += h * (s.w_c + 0.5 * a_c * h);
-            s.w_c += a_c * h;
-            self.t = if h >= left { t_end } else { self.t + h };
-            self.decide(report);
-        }
-        Ok(())
-    }
-
     /// Advances the latched teeth by the exact contact law, and the conserving-port linkage
     /// with them, up to `left` or to the instant the teeth are pulled out of the gap. Returns
     /// the time advanced.
@@ -727,12 +719,60 @@ impl DynamicBacklash {
         }
         ind
     }
+}
 
-    pub fn time(&self) -> f64 {
+/// The backlash model's own event loop behind the stepping of every model.
+impl Running<DogVariables> for DynamicBacklash {
+    /// Decides the discrete state at the start time.
+    fn start(&mut self, _v: &DogVariables, report: &mut StepReport) -> Result<(), String> {
+        report.clear();
+        self.decide(report);
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        v: &DogVariables,
+        t_end: f64,
+        report: &mut StepReport,
+    ) -> Result<(), String> {
+        report.clear();
+        self.u = Inputs::new(v);
+        self.redecide_regime();
+        self.decide(report);
+        let (a, a_c) = self.accelerations();
+        let mut pieces = 0;
+        while self.t < t_end {
+            pieces += 1;
+            if pieces > MAX_PIECES {
+                return Err(format!(
+                    "at t = {}: more than {MAX_PIECES} pieces of motion within one step to \
+                     t = {t_end} (the teeth passing by, the linkage's contacts): the \
+                     communication step is far too long; use shorter steps",
+                    Num(self.t),
+                    t_end = Num(t_end)
+                ));
+            }
+            let left = t_end - self.t;
+            let h = match self.mode {
+                Mode::Engaged { .. } => self.step_latched(left, a, report)?,
+                _ => self.step_unlatched(left, a),
+            };
+            // The centre of mass has no events: it is advanced over each piece as it comes.
+            let s = &mut self.s;
+            s.phi_c += h * (s.w_c + 0.5 * a_c * h);
+            s.w_c += a_c * h;
+            self.t = if h >= left { t_end } else { self.t + h };
+            self.decide(report);
+        }
+        Ok(())
+    }
+
+    fn time(&self) -> f64 {
         self.t
     }
 
-    pub fn write_outputs(&self, v: &mut DogVariables) {
+    fn write_outputs(&self, v: &mut DogVariables) {
         let (j_r, j_h) = (self.p.shafts.j_base, self.p.shafts.j_follower);
         let j = j_r + j_h;
         let (dphi, tau) = (self.dphi(), self.torque());
@@ -785,8 +825,96 @@ impl DynamicBacklash {
     }
 
     /// The shafts need no numerical integrator; the latched linkage's integrator steps.
-    pub fn statistics(&self) -> (u64, u64) {
+    fn statistics(&self) -> (u64, u64) {
         (self.link.solver.accepted, self.link.solver.rejected)
+    }
+
+    fn save(&self) -> Result<Vec<u8>, String> {
+        let link = &self.link;
+        encode(&Saved {
+            u: self.u,
+            mode: self.mode,
+            region: self.region,
+            link: SavedLink {
+                x_e: link.x_e,
+                stop: link.stop,
+                raised: link.raised,
+                before_teeth: link.before_teeth,
+                fast: link.fast,
+                side: link.side,
+                solver: link.solver.memory(),
+            },
+            t: self.t,
+            s: self.s,
+        })
+    }
+
+    /// Gaps must be numbered by whole numbers, the latched gap's centre one of them; the
+    /// linkage contact a stop of the linkage in use (the open one while latched, whose
+    /// blocking stop is down; none without the conserving port).
+    fn install(&mut self, state: &[u8]) -> Result<(), String> {
+        let saved: Saved = decode(state)?;
+        running::held_inputs(&saved.u.named())?;
+        let (s, link) = (&saved.s, &saved.link);
+        for (field, v) in [
+            ("t", saved.t),
+            ("s.phi_c", s.phi_c),
+            ("s.w_c", s.w_c),
+            ("s.rel.theta", s.rel.theta),
+            ("s.rel.w", s.rel.w),
+            ("s.e_loss", s.e_loss),
+            ("link.x_e", link.x_e),
+        ] {
+            check_finite(field, v)?;
+        }
+        let (Region::Gap(k) | Region::Tips(k)) = saved.region;
+        if !(k.is_finite() && k.fract() == 0.0) {
+            return Err(format!(
+                "region ({k}): a gap's number must be a whole number",
+                k = Num(k)
+            ));
+        }
+        let latched = match saved.mode {
+            Mode::Engaged { gap, .. } => {
+                if !(gap.is_finite() && gap == self.p.centre((gap / self.p.pitch).round())) {
+                    return Err(format!(
+                        "mode's gap ({gap}) must be the centre of a gap, a whole number of \
+                         tooth pitches 2 pi / teeth_count ({pitch})",
+                        gap = Num(gap),
+                        pitch = Num(self.p.pitch)
+                    ));
+                }
+                true
+            }
+            Mode::Disengaged | Mode::Blocked => false,
+        };
+        if link.raised && (latched || self.p.port.is_none()) {
+            return Err(
+                "link.raised (true) must be false while the teeth are latched or without the \
+                 conserving port: the blocking stop is down then"
+                    .to_owned(),
+            );
+        }
+        let linkage = self
+            .p
+            .port
+            .as_ref()
+            .map(|port| port.linkage.linkage(link.raised));
+        running::stop("link.stop", link.stop, linkage)?;
+        running::sign("link.side", link.side)?;
+        self.link.solver.install(&link.solver)?;
+        (self.u, self.mode, self.region, self.t, self.s) =
+            (saved.u, saved.mode, saved.region, saved.t, saved.s);
+        let l = &mut self.link;
+        (l.x_e, l.stop, l.raised, l.before_teeth, l.fast, l.side) = (
+            link.x_e,
+            link.stop,
+            link.raised,
+            link.before_teeth,
+            link.fast,
+            link.side,
+        );
+        Ok(())
     }
 }
 
