@@ -14,7 +14,7 @@ fn checked_in_xml_is_up_to_date<M: Model>(file: &str) {
     assert!(
         checked_in == M::description().xml,
         "modelDescription/{file} is stale: run \
-         `cargo run --release --bin pack -- --write-model-descriptions modelDescription`"
+         `cargo run --release -p clutch-pack -- --write-model-descriptions modelDescription`"
     );
 }
 

@@ -30,8 +30,9 @@ pub struct Section {
     pub files: Vec<(String, Vec<u8>)>,
 }
 
+/// The repository's top folder (this crate is `tools/pack/`).
 fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn read(path: &Path) -> Result<Vec<u8>, String> {
