@@ -488,10 +488,8 @@ impl Fmu {
     fn locked(&self, c: fmi2Component) -> bool {
         let mut b: fmi2Boolean = 0;
         // SAFETY: a live instance, one value.
-        assert_eq!(
-            unsafe { (self.get_boolean)(c, &self.vr("locked"), 1, &mut b) },
-            OK
-        );
+        let status = unsafe { (self.get_boolean)(c, &self.vr("locked"), 1, &mut b) };
+        assert_eq!(status, OK);
         b != 0
     }
 

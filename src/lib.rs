@@ -13,8 +13,7 @@
 //! | [`physics`] | shared physics: friction state machine, shafts |
 //! | [`models`] | one module per clutch model |
 
-#![deny(unsafe_op_in_unsafe_fn)]
-#![warn(clippy::undocumented_unsafe_blocks)]
+// The crate's lints are in Cargo.toml's [workspace.lints], for every target of every member.
 
 pub mod fmi;
 pub mod instance;

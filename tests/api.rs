@@ -320,16 +320,17 @@ fn illegal_call_sequences_are_errors_naming_function_and_state() {
             Fmu::terminate,
             "InitializationMode",
         ),
-        // SAFETY (closures below): a live instance.
         (
             "fmi2CancelStep",
             At::StepComplete,
+            // SAFETY: a live instance.
             |f| unsafe { lib().fmi2CancelStep(f.c) },
             "StepComplete",
         ),
         (
             "fmi2CancelStep",
             At::Instantiated,
+            // SAFETY: a live instance.
             |f| unsafe { lib().fmi2CancelStep(f.c) },
             "Instantiated",
         ),
@@ -1077,10 +1078,8 @@ fn events_are_logged_when_debug_logging_is_on() {
     // Off: no more info messages.
     let before = fmu.texts().len();
     // SAFETY: a live instance.
-    assert_eq!(
-        unsafe { lib().fmi2SetDebugLogging(fmu.c, 0, 0, ptr::null()) },
-        OK
-    );
+    let status = unsafe { lib().fmi2SetDebugLogging(fmu.c, 0, 0, ptr::null()) };
+    assert_eq!(status, OK);
     run(&fmu, 0.2, 1e-3, 10);
     assert_eq!(fmu.texts().len(), before);
 }
@@ -1090,10 +1089,8 @@ fn a_category_list_restricts_logging_to_it() {
     let fmu = Fmu::with("api-log-only-events", true, true);
     let only = [c"logEvents".as_ptr()];
     // SAFETY: a live instance and a one-element list.
-    assert_eq!(
-        unsafe { lib().fmi2SetDebugLogging(fmu.c, 1, 1, only.as_ptr()) },
-        OK
-    );
+    let status = unsafe { lib().fmi2SetDebugLogging(fmu.c, 1, 1, only.as_ptr()) };
+    assert_eq!(status, OK);
     fmu.init();
     run(&fmu, 0.0, 1e-3, 200);
     let texts = fmu.texts();

@@ -639,7 +639,7 @@ unsafe fn invoke(
     let (input, output) = (m.vr(m.input), m.vr(m.output));
     let before_init = matches!(st, St::Instantiated | St::InitializationMode);
     let mut x = [0.0; 4];
-    // SAFETY (whole block): the caller's contract; every buffer holds the length passed.
+    // SAFETY: the caller's contract; every buffer holds the length passed.
     let status = unsafe {
         match f {
             Fun::SetDebugLogging => {
@@ -958,6 +958,10 @@ impl Access {
 struct Short([u64; 2]);
 
 #[test]
+#[expect(
+    clippy::undocumented_unsafe_blocks,
+    reason = "some 60 cases of one kind, each group under one SAFETY (closures below) comment"
+)]
 fn null_and_bad_arguments_for_every_pointer_argument() {
     let lib = lib();
     let mut cases = 0usize;

@@ -1296,22 +1296,25 @@ impl<'a> Interpreter<'a> {
         let null_vr = null && self.bytes.bit();
         let null_out = null && !null_vr;
         let vr_ptr = ptr_or_null(&vrs, null_vr);
-        // SAFETY (all arms): arrays of the length passed, or NULL.
         let s = match base {
             BaseType::Real => {
                 let mut out = vec![0.0; n];
+                // SAFETY: arrays of the length passed, or NULL.
                 unsafe { api::fmi2GetReal(c, vr_ptr, n, mut_ptr_or_null(&mut out, null_out)) }
             }
             BaseType::Integer => {
                 let mut out = vec![0; n];
+                // SAFETY: arrays of the length passed, or NULL.
                 unsafe { api::fmi2GetInteger(c, vr_ptr, n, mut_ptr_or_null(&mut out, null_out)) }
             }
             BaseType::Boolean => {
                 let mut out = vec![0; n];
+                // SAFETY: arrays of the length passed, or NULL.
                 unsafe { api::fmi2GetBoolean(c, vr_ptr, n, mut_ptr_or_null(&mut out, null_out)) }
             }
             BaseType::String => {
                 let mut out: Vec<fmi2String> = vec![ptr::null(); n];
+                // SAFETY: arrays of the length passed, or NULL.
                 unsafe { api::fmi2GetString(c, vr_ptr, n, mut_ptr_or_null(&mut out, null_out)) }
             }
         };
@@ -1626,16 +1629,17 @@ impl<'a> Interpreter<'a> {
             _ => self.bytes.u32(),
         };
         let null = self.bytes.below(8) == 0;
-        // SAFETY (all arms): a live instance or NULL, a writable value or NULL.
         let s = match function {
             0 => {
                 let mut v: fmi2Status = OK;
                 let p: *mut fmi2Status = if null { ptr::null_mut() } else { &mut v };
+                // SAFETY: a live instance or NULL, a writable value or NULL.
                 unsafe { api::fmi2GetStatus(c, kind, p) }
             }
             1 => {
                 let mut v = f64::NAN;
                 let p: *mut f64 = if null { ptr::null_mut() } else { &mut v };
+                // SAFETY: a live instance or NULL, a writable value or NULL.
                 let s = unsafe { api::fmi2GetRealStatus(c, kind, p) };
                 if s == OK {
                     assert!(v.is_finite(), "fmi2GetRealStatus({kind}) = {v}");
@@ -1645,16 +1649,19 @@ impl<'a> Interpreter<'a> {
             2 => {
                 let mut v = 0;
                 let p: *mut fmi2Integer = if null { ptr::null_mut() } else { &mut v };
+                // SAFETY: a live instance or NULL, a writable value or NULL.
                 unsafe { api::fmi2GetIntegerStatus(c, kind, p) }
             }
             3 => {
                 let mut v = 0;
                 let p: *mut fmi2Boolean = if null { ptr::null_mut() } else { &mut v };
+                // SAFETY: a live instance or NULL, a writable value or NULL.
                 unsafe { api::fmi2GetBooleanStatus(c, kind, p) }
             }
             _ => {
                 let mut v: fmi2String = ptr::null();
                 let p: *mut fmi2String = if null { ptr::null_mut() } else { &mut v };
+                // SAFETY: a live instance or NULL, a writable value or NULL.
                 unsafe { api::fmi2GetStringStatus(c, kind, p) }
             }
         };
@@ -1677,19 +1684,22 @@ impl<'a> Interpreter<'a> {
         };
         let (mut enter, mut terminate) = (0, 0);
         let time = special_real(&mut self.bytes);
-        // SAFETY (all arms): a live instance or NULL, arrays of the length passed or NULL,
+        let function = self.bytes.u8() % 10;
+        // SAFETY: in every arm, a live instance or NULL, arrays of the length passed or NULL,
         // writable scalars.
-        let s = match self.bytes.u8() % 10 {
-            0 => unsafe { api::fmi2EnterEventMode(c) },
-            1 => unsafe { api::fmi2NewDiscreteStates(c, &mut info) },
-            2 => unsafe { api::fmi2EnterContinuousTimeMode(c) },
-            3 => unsafe { api::fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate) },
-            4 => unsafe { api::fmi2SetTime(c, time) },
-            5 => unsafe { api::fmi2SetContinuousStates(c, p, n) },
-            6 => unsafe { api::fmi2GetDerivatives(c, p, n) },
-            7 => unsafe { api::fmi2GetEventIndicators(c, p, n) },
-            8 => unsafe { api::fmi2GetContinuousStates(c, p, n) },
-            _ => unsafe { api::fmi2GetNominalsOfContinuousStates(c, p, n) },
+        let s = unsafe {
+            match function {
+                0 => api::fmi2EnterEventMode(c),
+                1 => api::fmi2NewDiscreteStates(c, &mut info),
+                2 => api::fmi2EnterContinuousTimeMode(c),
+                3 => api::fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate),
+                4 => api::fmi2SetTime(c, time),
+                5 => api::fmi2SetContinuousStates(c, p, n),
+                6 => api::fmi2GetDerivatives(c, p, n),
+                7 => api::fmi2GetEventIndicators(c, p, n),
+                8 => api::fmi2GetContinuousStates(c, p, n),
+                _ => api::fmi2GetNominalsOfContinuousStates(c, p, n),
+            }
         };
         assert_eq!(
             self.check("Model Exchange function", s),
@@ -1710,10 +1720,11 @@ impl<'a> Interpreter<'a> {
         let known = vec![1.0; n];
         let mut unknown = vec![0.0; n];
         let vr_ptr = ptr_or_null(&vrs, null);
-        // SAFETY (all arms): a live instance or NULL, arrays of the length passed or NULL.
-        let s = match self.bytes.u8() % 3 {
-            0 => unsafe {
-                api::fmi2GetDirectionalDerivative(
+        let function = self.bytes.u8() % 3;
+        // SAFETY: in every arm, a live instance or NULL, arrays of the length passed or NULL.
+        let s = unsafe {
+            match function {
+                0 => api::fmi2GetDirectionalDerivative(
                     c,
                     vr_ptr,
                     n,
@@ -1721,20 +1732,18 @@ impl<'a> Interpreter<'a> {
                     n,
                     known.as_ptr(),
                     unknown.as_mut_ptr(),
-                )
-            },
-            1 => unsafe {
-                api::fmi2SetRealInputDerivatives(c, vr_ptr, n, orders.as_ptr(), known.as_ptr())
-            },
-            _ => unsafe {
-                api::fmi2GetRealOutputDerivatives(
+                ),
+                1 => {
+                    api::fmi2SetRealInputDerivatives(c, vr_ptr, n, orders.as_ptr(), known.as_ptr())
+                }
+                _ => api::fmi2GetRealOutputDerivatives(
                     c,
                     vr_ptr,
                     n,
                     orders.as_ptr(),
                     unknown.as_mut_ptr(),
-                )
-            },
+                ),
+            }
         };
         assert_eq!(
             self.check("derivative function", s),
