@@ -45,8 +45,15 @@ fn guid_of<M: Model>() {
     assert!(d.xml.contains(&format!("guid=\"{g}\"")));
     // Hashing the description without its guid reproduces it.
     let unsigned = d.xml.replace(g.as_str(), "");
-    let uuid = uuid_v5(&unsigned);
-    assert_eq!(&format!("{{{uuid}}}"), g);
+    assert_eq!(unsigned, d.unsigned_xml());
+    let hash = format!("{{{}}}", uuid_v5(&unsigned));
+    assert!(
+        &hash == g,
+        "the interface of {id} changed: its GUID {g} is no longer the hash of its description; \
+         write guid: \"{hash}\" into its ModelInfo (src/models/), then refresh the checked-in \
+         descriptions",
+        id = d.info.identifier
+    );
 }
 
 fn uuid_v5(text: &str) -> String {

@@ -1,8 +1,12 @@
 //! The `modelDescription.xml` generator (FMI 2.0 chapter 2.2), written from a model's variable
 //! table with serde and quick-xml, and the GUID derived from its content.
 //!
-//! The library computes the same description at run time (once per model), so the GUID that
-//! `fmi2Instantiate` checks is by construction the one in the packed XML.
+//! The GUID is a name-based (v5) UUID, in the OID namespace, of the description with an empty
+//! guid attribute: any change to the interface changes it, and two models never share one.
+//! Each model states it as a literal ([`ModelInfo::guid`]), which the built library holds and
+//! `fmi2Instantiate` compares with; `tests/model_description.rs` and the packer recompute it
+//! from the description and refuse a literal that no longer matches, and the packer refuses a
+//! binary that does not hold the GUID of the description it packs (a stale library).
 
 mod xml;
 
@@ -15,6 +19,10 @@ pub struct ModelInfo<V: 'static> {
     pub identifier: &'static str,
     /// `modelName`.
     pub name: &'static str,
+    /// `guid`, the `fmuGUID` that `fmi2Instantiate` accepts: the content hash of the
+    /// description (see the [module](self)), written out so that it is in the binary. After a
+    /// change to the interface, `tests/model_description.rs` fails and names the new value.
+    pub guid: &'static str,
     pub description: &'static str,
     pub fields: &'static [Field<V>],
     pub default_experiment: DefaultExperiment,
@@ -40,18 +48,18 @@ pub struct Description<V: 'static> {
 impl<V: Default + 'static> Description<V> {
     pub fn new(info: &'static ModelInfo<V>) -> Description<V> {
         let table = VariableTable::new(info.fields);
-        // The GUID is a name-based (v5) UUID of the description with an empty guid attribute:
-        // any change to the interface changes it, and two models never share one.
-        let unsigned = xml::write(&document(info, &table, ""));
-        let uuid = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, unsigned.as_bytes());
-        let guid = format!("{{{uuid}}}");
-        let xml = xml::write(&document(info, &table, &guid));
+        let xml = xml::write(&document(info, &table, info.guid));
         Description {
             info,
             table,
-            guid,
+            guid: info.guid.to_owned(),
             xml,
         }
+    }
+
+    /// The description with an empty guid attribute, which the GUID is the hash of.
+    pub fn unsigned_xml(&self) -> String {
+        xml::write(&document(self.info, &self.table, ""))
     }
 }
 

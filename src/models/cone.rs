@@ -159,6 +159,7 @@ model_variables! {
 static INFO: ModelInfo<ConeVariables> = ModelInfo {
     identifier: "Cone",
     name: "Cone",
+    guid: "{728b4624-397a-5934-8a4c-279997f0992e}",
     description: "Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: ConeVariables::FIELDS,

@@ -202,6 +202,7 @@ model_variables! {
 static INFO: ModelInfo<DogVariables> = ModelInfo {
     identifier: "Dog",
     name: "Dog",
+    guid: "{54db36fc-89b0-5128-b741-75bbf0dd2c6d}",
     description: "Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: DogVariables::FIELDS,

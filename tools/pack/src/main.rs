@@ -5,6 +5,10 @@
 //! result of the default experiment
 //! (`extra/org.fmi-standard.fmi-ls-ref/`, see [`mod@reference`]).
 //!
+//! It refuses a model whose GUID is no longer the hash of its description ([`check_guid`]),
+//! and a library of another platform, a test build, or one that does not hold the GUID of
+//! each model, a stale library ([`check_library`]).
+//!
 //! ```text
 //! pack --lib linux64=<libclutch_fmu.so> --lib win64=<clutch_fmu.dll> --out fmu
 //! pack --write-model-descriptions modelDescription     # refresh the checked-in XML
@@ -23,6 +27,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clutch_fmu::instance::Model;
+use clutch_fmu::model_description::Description;
 use clutch_fmu::models::PANIC_TEST_MESSAGE;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
@@ -53,9 +58,16 @@ fn run(args: Vec<String>) -> Result<(), String> {
             other => return Err(format!("unknown argument {other}")),
         }
     }
+    check_guid(Cone::description())?;
+    check_guid(Dog::description())?;
     let descriptions = [
         ("Cone", &Cone::description().xml),
         ("Dog", &Dog::description().xml),
+    ];
+    // One library serves both models: each binary holds both GUIDs.
+    let guids = [
+        ("Cone", Cone::description().guid.as_str()),
+        ("Dog", Dog::description().guid.as_str()),
     ];
     if let Some(dir) = md_dir {
         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
@@ -72,7 +84,7 @@ fn run(args: Vec<String>) -> Result<(), String> {
     let mut binaries: Vec<(&Platform, Vec<u8>)> = Vec::new();
     for (platform, path) in libs {
         let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        check_library(platform, &path, &bytes)?;
+        check_library(platform, &path, &bytes, &guids)?;
         if binaries.iter().any(|(p, _)| p.name == platform.name) {
             return Err(format!("--lib {}=...: given twice", platform.name));
         }
@@ -140,9 +152,34 @@ fn platform_library(arg: Option<String>) -> Result<(&'static Platform, PathBuf),
     Ok((known, PathBuf::from(path)))
 }
 
-/// Refuses a library that is not one of `platform` (by its magic bytes) or that was built with
-/// the feature `panic-test` (it holds [`PANIC_TEST_MESSAGE`]; tests only, never packed).
-fn check_library(platform: &Platform, path: &Path, bytes: &[u8]) -> Result<(), String> {
+/// Refuses a model whose GUID, a literal in the library's source, is not the hash of its
+/// description (the interface changed since it was written).
+fn check_guid<V: Default>(d: &Description<V>) -> Result<(), String> {
+    let hash = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, d.unsigned_xml().as_bytes());
+    let hash = format!("{{{hash}}}");
+    if d.guid != hash {
+        return Err(format!(
+            "the interface of {id} changed: its GUID {guid} is no longer the hash of its \
+             description; write guid: \"{hash}\" into its ModelInfo (src/models/), rebuild the \
+             libraries (scripts/build) and refresh modelDescription/",
+            id = d.info.identifier,
+            guid = d.guid,
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a library that is not one of `platform` (by its magic bytes), that was built with
+/// the feature `panic-test` (it holds [`PANIC_TEST_MESSAGE`]; tests only, never packed), or
+/// that does not hold the GUID of each model of `guids` (model identifier, GUID): one built
+/// from other sources than this packer, whose `fmi2Instantiate` would refuse the description
+/// packed beside it.
+fn check_library(
+    platform: &Platform,
+    path: &Path,
+    bytes: &[u8],
+    guids: &[(&str, &str)],
+) -> Result<(), String> {
     if !bytes.starts_with(platform.magic) {
         return Err(format!(
             "--lib {}={}: not a {} library (it does not start with {:?})",
@@ -152,8 +189,7 @@ fn check_library(platform: &Platform, path: &Path, bytes: &[u8]) -> Result<(), S
             String::from_utf8_lossy(platform.magic)
         ));
     }
-    let marker = PANIC_TEST_MESSAGE.as_bytes();
-    if bytes.windows(marker.len()).any(|w| w == marker) {
+    if contains(bytes, PANIC_TEST_MESSAGE.as_bytes()) {
         return Err(format!(
             "--lib {}={}: built with the feature panic-test, for tests only; build it with \
              scripts/build",
@@ -161,7 +197,23 @@ fn check_library(platform: &Platform, path: &Path, bytes: &[u8]) -> Result<(), S
             path.display()
         ));
     }
+    for (id, guid) in guids {
+        if !contains(bytes, guid.as_bytes()) {
+            return Err(format!(
+                "--lib {}={}: the {} library does not hold {id}'s GUID {guid}, the one of the \
+                 description packed beside it: a stale library, built from other sources than \
+                 this packer; rebuild it with scripts/build",
+                platform.name,
+                path.display(),
+                platform.name,
+            ));
+        }
+    }
     Ok(())
+}
+
+fn contains(haystack: &[u8], needle: &[u8]) -> bool {
+    haystack.windows(needle.len()).any(|w| w == needle)
 }
 
 /// Writes `<out>/<id>.fmu` with the library of each platform in `binaries` and says so.
@@ -225,17 +277,75 @@ fn write_fmu(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
 mod tests {
     use super::*;
 
+    use clutch_fmu::model_description::ModelInfo;
+
+    // Made up, as the check takes any.
+    const CONE: &str = "{11111111-397a-5934-8a4c-279997f0992e}";
+    const DOG: &str = "{22222222-89b0-5128-b741-75bbf0dd2c6d}";
+    const GUIDS: [(&str, &str); 2] = [("Cone", CONE), ("Dog", DOG)];
+
+    /// A fake library: `magic`, then `parts` amid other bytes.
+    fn library(magic: &[u8], parts: &[&str]) -> Vec<u8> {
+        let mut bytes = magic.to_vec();
+        for part in parts {
+            bytes.extend_from_slice(b" code ");
+            bytes.extend_from_slice(part.as_bytes());
+        }
+        bytes.extend_from_slice(b" rest of a library");
+        bytes
+    }
+
     #[test]
     fn a_panic_test_library_or_the_wrong_format_is_refused() {
         let (linux, windows) = (&PLATFORMS[0], &PLATFORMS[1]);
         let path = Path::new("lib");
-        let elf = b"\x7fELF rest of a library".to_vec();
-        assert_eq!(check_library(linux, path, &elf), Ok(()));
-        let err = check_library(windows, path, &elf).unwrap_err();
+        let elf = library(b"\x7fELF", &[CONE, DOG]);
+        assert_eq!(check_library(linux, path, &elf, &GUIDS), Ok(()));
+        let err = check_library(windows, path, &elf, &GUIDS).unwrap_err();
         assert!(err.contains("not a win64 library"), "{err}");
-        let mut panicky = elf.clone();
-        panicky.extend_from_slice(PANIC_TEST_MESSAGE.as_bytes());
-        let err = check_library(linux, path, &panicky).unwrap_err();
+        let panicky = library(b"\x7fELF", &[CONE, DOG, PANIC_TEST_MESSAGE]);
+        let err = check_library(linux, path, &panicky, &GUIDS).unwrap_err();
         assert!(err.contains("built with the feature panic-test"), "{err}");
+    }
+
+    #[test]
+    fn a_library_without_the_guid_of_each_model_is_refused() {
+        let windows = &PLATFORMS[1];
+        let path = Path::new("old/clutch_fmu.dll");
+        let both = library(b"MZ", &[DOG, CONE]);
+        assert_eq!(check_library(windows, path, &both, &GUIDS), Ok(()));
+        // Built before the Dog's interface changed: it holds the Dog's old GUID.
+        let stale = library(b"MZ", &[CONE, "{33333333-89b0-5128-b741-75bbf0dd2c6d}"]);
+        let err = check_library(windows, path, &stale, &GUIDS).unwrap_err();
+        for part in [
+            "win64=old/clutch_fmu.dll",
+            "Dog's GUID",
+            DOG,
+            "stale library",
+        ] {
+            assert!(err.contains(part), "{part} in {err}");
+        }
+        let neither = library(b"MZ", &[]);
+        let err = check_library(windows, path, &neither, &GUIDS).unwrap_err();
+        assert!(err.contains(CONE), "{err}");
+        // A GUID cut in two (a library holds it whole) is not found.
+        let cut = library(b"MZ", &[CONE, &DOG[..20], &DOG[20..]]);
+        assert!(check_library(windows, path, &cut, &GUIDS).is_err());
+    }
+
+    #[test]
+    fn a_guid_that_is_not_the_content_hash_is_refused() {
+        assert_eq!(check_guid(Cone::description()), Ok(()));
+        assert_eq!(check_guid(Dog::description()), Ok(()));
+        // The Cone with the GUID it would keep after a change to its interface.
+        let info: &'static ModelInfo<_> = Box::leak(Box::new(ModelInfo {
+            guid: CONE,
+            ..*Cone::description().info
+        }));
+        let err = check_guid(&Description::new(info)).unwrap_err();
+        let hash = &Cone::description().guid;
+        for part in ["interface of Cone changed", CONE, hash] {
+            assert!(err.contains(part), "{part} in {err}");
+        }
     }
 }
