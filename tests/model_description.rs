@@ -4,8 +4,7 @@
 use std::collections::HashSet;
 
 use clutch_fmu::instance::Model;
-use clutch_fmu::model_description::{DefaultExperiment, Description, ModelInfo};
-use clutch_fmu::models::cone::{Cone, ConeVariables};
+use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::Causality;
 
@@ -15,7 +14,7 @@ fn checked_in_xml_is_up_to_date<M: Model>(file: &str) {
     assert!(
         checked_in == M::description().xml,
         "modelDescription/{file} is stale: run \
-         `cargo run --release --bin pack -- --write-model-descriptions modelDescription`"
+         `cargo run --release -p clutch-pack -- --write-model-descriptions modelDescription`"
     );
 }
 
@@ -52,40 +51,33 @@ fn guid_of<M: Model>() {
         [8, 4, 4, 4, 12],
         "{g}"
     );
-    assert!(hex.chars().all(|c| c == '-' || c.is_ascii_hexdigit()), "{g}");
+    assert!(
+        hex.chars().all(|c| c == '-' || c.is_ascii_hexdigit()),
+        "{g}"
+    );
     assert_eq!(&groups[2][..1], "5", "version 5: {g}");
-    assert!(matches!(&groups[3][..1], "8" | "9" | "a" | "b"), "variant 10: {g}");
+    assert!(
+        matches!(&groups[3][..1], "8" | "9" | "a" | "b"),
+        "variant 10: {g}"
+    );
+    // Hashing the description without its guid reproduces it.
+    let unsigned = d.xml.replace(g, "");
+    assert_eq!(unsigned, d.unsigned_xml());
+    let hash = format!("{{{}}}", uuid_v5(&unsigned));
+    assert!(
+        hash == g,
+        "the interface of {id} changed: its GUID {g} is no longer the hash of its description; \
+         write guid: \"{hash}\" into its ModelInfo (src/models/), then refresh the checked-in \
+         descriptions",
+        id = d.info.identifier
+    );
 }
 
-/// What the GUID is a hash of: the description. The same content gives the same GUID; a
-/// change anywhere in it (here one word of the model's description) gives another.
-#[test]
-fn guid_follows_the_content() {
-    static INFO: ModelInfo<ConeVariables> = ModelInfo {
-        identifier: "Cone",
-        name: "Cone",
-        description: "a description",
-        fields: ConeVariables::FIELDS,
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 0.4,
-            step_size: 1e-3,
-            tolerance: 1e-6,
-        },
-    };
-    static CHANGED: ModelInfo<ConeVariables> = ModelInfo {
-        description: "another description",
-        ..INFO
-    };
-    let (a, b, changed) = (
-        Description::new(&INFO),
-        Description::new(&INFO),
-        Description::new(&CHANGED),
-    );
-    assert_eq!(a.guid, b.guid);
-    assert_eq!(a.xml, b.xml);
-    assert_ne!(a.guid, changed.guid);
-    assert_ne!(a.guid, Cone::description().guid);
+/// The rule the GUIDs in `src/models/` follow (the library states them as literals, so that
+/// the packer can find them in the binary): a v5 UUID of the description without its GUID,
+/// in the OID namespace.
+fn uuid_v5(text: &str) -> String {
+    uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, text.as_bytes()).to_string()
 }
 
 fn unique_and_dense<M: Model>() -> HashSet<String> {

@@ -69,7 +69,10 @@ pub static MODELS: [&dyn Registered; 2] = [
 
 /// The registered model with modelIdentifier `identifier`.
 pub fn find(identifier: &str) -> Option<&'static dyn Registered> {
-    MODELS.iter().copied().find(|m| m.identifier() == identifier)
+    MODELS
+        .iter()
+        .copied()
+        .find(|m| m.identifier() == identifier)
 }
 
 /// A new instance of the model whose GUID is `guid`. One binary serves every model; the GUID
