@@ -28,9 +28,9 @@ use std::process::ExitCode;
 
 use clutch_fmu::instance::Model;
 use clutch_fmu::model_description::Description;
-use clutch_fmu::models::PANIC_TEST_MESSAGE;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
+use clutch_fmu::models::{MODELS, PANIC_TEST_MESSAGE};
 use zip::write::SimpleFileOptions;
 
 fn main() -> ExitCode {
@@ -60,20 +60,13 @@ fn run(args: Vec<String>) -> Result<(), String> {
     }
     check_guid(Cone::description())?;
     check_guid(Dog::description())?;
-    let descriptions = [
-        ("Cone", &Cone::description().xml),
-        ("Dog", &Dog::description().xml),
-    ];
-    // One library serves both models: each binary holds both GUIDs.
-    let guids = [
-        ("Cone", Cone::description().guid.as_str()),
-        ("Dog", Dog::description().guid.as_str()),
-    ];
+    // One library serves every registered model: each binary holds every GUID.
+    let guids: Vec<(&str, &str)> = MODELS.iter().map(|m| (m.identifier(), m.guid())).collect();
     if let Some(dir) = md_dir {
         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-        for (id, xml) in descriptions {
-            let path = dir.join(format!("{id}.xml"));
-            std::fs::write(&path, xml).map_err(|e| e.to_string())?;
+        for model in MODELS {
+            let path = dir.join(format!("{}.xml", model.identifier()));
+            std::fs::write(&path, model.xml()).map_err(|e| e.to_string())?;
             println!("wrote {}", path.display());
         }
         return Ok(());
