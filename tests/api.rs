@@ -13,6 +13,7 @@ use std::ptr;
 
 use clutch_fmu::instance::Model;
 use clutch_fmu::models::dog::Dog;
+use clutch_fmu::variables::units::RAD_S_PER_RPM;
 use common::*;
 use fmi_sys::fmi2::*;
 
@@ -1566,7 +1567,7 @@ fn setup_experiment_checks_its_arguments() {
 fn one_long_step_and_many_short_ones_agree() {
     // Default parameters, no external torques: after the lock both shafts turn at the speed
     // that conserves momentum, (J_B w_B0 + J_F w_F0) / (J_B + J_F).
-    let rpm = std::f64::consts::PI / 30.0;
+    let rpm = RAD_S_PER_RPM;
     let expected = (0.05 * 1500.0 * rpm + 0.02 * 500.0 * rpm) / 0.07;
     let long = Fmu::new("api-long-step");
     long.init();

@@ -1881,7 +1881,7 @@ fn a_step_that_overflows_is_an_error_with_a_message() {
 // 5. Many instances, threads
 
 const RUN_STEPS: usize = 200;
-const RPM: f64 = std::f64::consts::PI / 30.0;
+use clutch_fmu::variables::units::RAD_S_PER_RPM;
 
 /// One run: a model and the values set before initialization.
 struct RunSpec {
@@ -1904,7 +1904,7 @@ const CONE_SETS: [&[(&str, Value)]; 5] = [
 const DOG_SETS: [&[(&str, Value)]; 5] = [
     &[],
     &[("J_H", Value::Real(0.02))],
-    &[("w_H_start", Value::Real(990.0 * RPM))],
+    &[("w_H_start", Value::Real(990.0 * RAD_S_PER_RPM))],
     &[("tau_R", Value::Real(5.0)), ("tau_H", Value::Real(-2.0))],
     &[("torque_transmission_model", Value::Integer(2))],
 ];

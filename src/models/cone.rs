@@ -26,9 +26,6 @@ use super::friction_clutch::{self, FrictionClutch};
 use super::running::{self, LinkageStart, Running, System};
 use super::shared::{self, *};
 
-const RPM: f64 = std::f64::consts::PI / 30.0;
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
 const fn default_matrix() -> [[f64; 10]; 10] {
     let mut m = [[0.0; 10]; 10];
     m[0] = pad([0.34, 0.32, 0.30]);
@@ -89,15 +86,15 @@ model_variables! {
         /// Inertia of the driven side F
         J_F: f64 = 0.02, Meta::parameter(&INERTIA);
         /// Initial speed of the drive shaft B
-        w_B_start: f64 = 1500.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
+        w_B_start: f64 = 1500.0 * RAD_S_PER_RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Initial speed of the driven shaft F
-        w_F_start: f64 = 500.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
+        w_F_start: f64 = 500.0 * RAD_S_PER_RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Contact surface maximum diameter
         d_o: f64 = 0.15, Meta::parameter(&LENGTH);
         /// Contact surface minimum diameter (0 <= d_i < d_o)
         d_i: f64 = 0.10, Meta::parameter(&LENGTH).min(0.0);
         /// Cone half angle (0 < alpha <= 90 deg)
-        alpha: f64 = 12.0 * DEG, Meta::parameter(&ANGLE).max(90.0 * DEG);
+        alpha: f64 = 12.0 * RAD_PER_DEG, Meta::parameter(&ANGLE).max(90.0 * RAD_PER_DEG);
         /// How the normal force is applied
         shift_linkage_model: i32 = 1, Meta::enum_parameter(&SHIFT_LINKAGE_MODEL);
         /// Friction coefficient parameterization
@@ -438,7 +435,7 @@ impl Params {
         if alpha > std::f64::consts::FRAC_PI_2 {
             return Err(format!(
                 "alpha ({alpha} rad = {} deg) must be at most 90 deg",
-                Num(alpha / DEG),
+                Num(alpha / RAD_PER_DEG),
                 alpha = Num(alpha)
             ));
         }
@@ -1026,9 +1023,9 @@ mod tests {
     #[test]
     fn effective_radius_of_the_default_geometry() {
         // cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m.
-        let r = effective_radius(0.15, 0.10, 12.0 * DEG);
+        let r = effective_radius(0.15, 0.10, 12.0 * RAD_PER_DEG);
         assert!((r - 0.30462).abs() < 5e-6, "{r}");
         // numerics.md: alpha = 90 deg, d_i = 0, d_o = 3 m give exactly 1 m.
-        assert!((effective_radius(3.0, 0.0, 90.0 * DEG) - 1.0).abs() < 1e-15);
+        assert!((effective_radius(3.0, 0.0, 90.0 * RAD_PER_DEG) - 1.0).abs() < 1e-15);
     }
 }

@@ -3,6 +3,15 @@
 //! Every value is in SI units; display units let tools show rpm, deg, mm, degC, kN and kJ.
 //! A display value is `factor * value + offset`.
 
+/// One rpm in rad/s: `1500.0 * RAD_S_PER_RPM` is 1500 rpm in SI units.
+pub const RAD_S_PER_RPM: f64 = std::f64::consts::PI / 30.0;
+/// One rad/s in rpm: the factor of the display unit rpm.
+pub const RPM_PER_RAD_S: f64 = 30.0 / std::f64::consts::PI;
+/// One degree in rad.
+pub const RAD_PER_DEG: f64 = std::f64::consts::PI / 180.0;
+/// One rad in degrees: the factor of the display unit deg.
+pub const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
 /// Exponents of the SI base units (and rad) of a unit, as `<BaseUnit>` writes them.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct BaseUnit {
@@ -55,12 +64,12 @@ pub static NEWTON_METRE: Unit = Unit {
 pub static RAD_PER_S: Unit = Unit {
     name: "rad/s",
     base: base(0, 0, -1, 0, 1),
-    display_units: &[display("rpm", 30.0 / std::f64::consts::PI)],
+    display_units: &[display("rpm", RPM_PER_RAD_S)],
 };
 pub static RAD: Unit = Unit {
     name: "rad",
     base: base(0, 0, 0, 0, 1),
-    display_units: &[display("deg", 180.0 / std::f64::consts::PI)],
+    display_units: &[display("deg", DEG_PER_RAD)],
 };
 pub static NEWTON: Unit = Unit {
     name: "N",

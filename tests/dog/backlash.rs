@@ -4,7 +4,7 @@
 
 use super::*;
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
+use clutch_fmu::variables::units::RAD_PER_DEG;
 
 /// J = 0.01 each, the hub 10 rad/s faster, no torques, the linkage fully engaged (x_S =
 /// 13 mm) from the start, and the teeth on their tips at 20 deg (pitch 60 deg, play +-5 deg).
@@ -13,15 +13,15 @@ fn blocked() -> DogVariables {
         torque_transmission_model: item::BACKLASH,
         w_R_start: 100.0,
         w_H_start: 110.0,
-        delta_phi_start: 20.0 * DEG,
+        delta_phi_start: 20.0 * RAD_PER_DEG,
         ..DogVariables::default()
     }
 }
 
 /// The free motion until the gap at 60 deg aligns: its edge at 55 deg is 35 deg ahead.
-const T_ALIGN: f64 = 35.0 * DEG / 10.0;
+const T_ALIGN: f64 = 35.0 * RAD_PER_DEG / 10.0;
 /// Then 10 deg of free play to the positive flank.
-const T_IMPACT: f64 = T_ALIGN + 10.0 * DEG / 10.0;
+const T_IMPACT: f64 = T_ALIGN + 10.0 * RAD_PER_DEG / 10.0;
 /// numerics.md D1: contact duration and rebound ratio for these inertias, k and C.
 const CONTACT: f64 = 7.198_710_668e-5;
 const REBOUND: f64 = 0.588_190_793;
@@ -49,7 +49,7 @@ fn engagement_waits_for_alignment_then_the_teeth_impact_and_rebound() {
         let t_out = T_IMPACT + CONTACT;
         let end = r.last();
         assert!((end.w + 10.0 * REBOUND).abs() < 1e-8, "h {h}: w {}", end.w);
-        let dphi = 65.0 * DEG - 10.0 * REBOUND * (0.1 - t_out);
+        let dphi = 65.0 * RAD_PER_DEG - 10.0 * REBOUND * (0.1 - t_out);
         assert!((end.dphi - dphi).abs() < 1e-9, "h {h}: dphi {}", end.dphi);
         assert_eq!(end.mode, 2);
         // Momentum: the centre of mass keeps its speed (no external torque).
@@ -80,7 +80,11 @@ fn d3_a_loaded_clutch_settles_at_the_static_deflection() {
     let end = run(v, 1e-3, 0.2).last().clone();
     assert_eq!(end.mode, 3);
     assert!(end.locked && end.engaged);
-    assert!((end.dphi + 5.0 * DEG + 1e-5).abs() < 1e-12, "{}", end.dphi);
+    assert!(
+        (end.dphi + 5.0 * RAD_PER_DEG + 1e-5).abs() < 1e-12,
+        "{}",
+        end.dphi
+    );
     assert!((end.tau - 100.0).abs() < 1e-6, "{}", end.tau);
 }
 
@@ -148,7 +152,7 @@ fn light_damping_keeps_the_teeth_in_their_gap_at_every_step_size() {
         C_backlash: 5.0,
         ..DogVariables::default()
     };
-    let b = 5.0 * DEG;
+    let b = 5.0 * RAD_PER_DEG;
     let reference = run(v.clone(), 1e-3, 0.3);
     for h in [0.01, 0.1] {
         let r = run(v.clone(), h, 0.3);

@@ -5,7 +5,7 @@
 
 use super::*;
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
+use clutch_fmu::variables::units::RAD_PER_DEG;
 /// Interface defaults: clearance g, tooth height h, overlap threshold z (m); linkage viscous
 /// coefficient b (N.s/m), stop stiffness k (N/m), its damping c (N.s/m).
 const G: f64 = 3e-3;
@@ -25,13 +25,13 @@ fn pushed() -> DogVariables {
         shift_linkage_model: item::CONSERVING_PORT,
         w_R_start: 100.0,
         w_H_start: 110.0,
-        delta_phi_start: 20.0 * DEG,
+        delta_phi_start: 20.0 * RAD_PER_DEG,
         F_S: F,
         ..DogVariables::default()
     }
 }
 
-const T_ALIGN: f64 = 35.0 * DEG / 10.0;
+const T_ALIGN: f64 = 35.0 * RAD_PER_DEG / 10.0;
 
 /// Penetration of a stop `dt` after the massless linkage met it under F: it relaxes to F / k
 /// at k / (b + c) = 909 1/s.
@@ -114,17 +114,17 @@ fn teeth_that_leave_the_gap_before_they_latch_push_the_linkage_back() {
         F_S: f,
         ..pushed()
     };
-    let t_align = 35.0 * DEG / 100.0;
+    let t_align = 35.0 * RAD_PER_DEG / 100.0;
     let r = run(fast(F), 1e-3, 0.05);
     let lowered = r.events_into(&["blocking stop lowered (engagement allowed)"]);
     let raised =
         r.events_into(&["blocking stop raised (teeth not aligned or |w| above delta_w_threshold)"]);
     // Each gap from 55 deg on, every 60 deg: lowered at its edge, raised at its other edge.
     for (k, (down, up)) in lowered.iter().zip(&raised[1..]).enumerate() {
-        let edge = t_align + k as f64 * 60.0 * DEG / 100.0;
+        let edge = t_align + k as f64 * 60.0 * RAD_PER_DEG / 100.0;
         assert!((down.t - edge).abs() < 1e-12, "gap {k}: {down:?}");
         assert!(
-            (up.t - (edge + 10.0 * DEG / 100.0)).abs() < 1e-12,
+            (up.t - (edge + 10.0 * RAD_PER_DEG / 100.0)).abs() < 1e-12,
             "gap {k}: {up:?}"
         );
     }
@@ -177,7 +177,7 @@ fn the_blocking_stop_holds_until_the_speeds_are_within_delta_w_threshold() {
         let r = run(v.clone(), h, 0.08);
         let aligned = r.events_into(&["teeth aligned with a gap"]);
         // 10 t - 50 t^2 = 0.375 - 5 deg.
-        let t_gap = (10.0 - (100.0 - 200.0 * (0.375 - 5.0 * DEG)).sqrt()) / 100.0;
+        let t_gap = (10.0 - (100.0 - 200.0 * (0.375 - 5.0 * RAD_PER_DEG)).sqrt()) / 100.0;
         assert!((aligned[0].t - t_gap).abs() < 1e-12, "h {h}: {aligned:?}");
         let slow = r.events_into(&["|w| within delta_w_threshold"]);
         assert!((slow[0].t - 0.05).abs() < 1e-12, "h {h}: {slow:?}");
@@ -218,7 +218,7 @@ fn engaged(loaded: bool) -> DogVariables {
         w_R_start: 50.0,
         w_H_start: 50.0,
         tau_H: if loaded { 200.0 } else { 0.0 },
-        delta_phi_start: if loaded { 5.0 * DEG } else { 0.0 },
+        delta_phi_start: if loaded { 5.0 * RAD_PER_DEG } else { 0.0 },
         ..DogVariables::default()
     }
 }

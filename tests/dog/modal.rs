@@ -3,8 +3,9 @@
 //! overlap band.
 
 use super::*;
+use clutch_fmu::variables::units::RAD_S_PER_RPM;
 
-const W_THRESHOLD: f64 = 5.0 * std::f64::consts::PI / 30.0;
+const W_THRESHOLD: f64 = 5.0 * RAD_S_PER_RPM;
 
 /// J = 0.01 each, the hub 10 rad/s slow and driven up by 2 N.m (w' = 200 rad/s^2), and the
 /// linkage pushed with 100 N from 0 (2 m/s on disengaged_viscous_coefficient = 50 N.s/m).

@@ -2,8 +2,9 @@
 //! instant with a momentum-conserving merge, and disengages when withdrawn.
 
 use super::*;
+use clutch_fmu::variables::units::RAD_S_PER_RPM;
 
-const W_THRESHOLD: f64 = 5.0 * std::f64::consts::PI / 30.0;
+const W_THRESHOLD: f64 = 5.0 * RAD_S_PER_RPM;
 
 /// Ring at 100 rad/s, hub at 90 rad/s driven up by 2 N.m (w' = 200 rad/s^2), J = 0.01 each;
 /// the command comes at 20 ms, when |w| = 6 rad/s is still above the threshold.
@@ -116,13 +117,13 @@ fn default_run_engages_at_once_with_the_merge_loss() {
     let r = run(DogVariables::default(), 1e-3, 0.1);
     let first = &r.samples[0].1;
     assert!(first.engaged);
-    let w = 3.0 * std::f64::consts::PI / 30.0;
+    let w = 3.0 * RAD_S_PER_RPM;
     assert!(
         (first.E_loss - 0.5 * 0.005 * w * w).abs() < 1e-15,
         "{}",
         first.E_loss
     );
-    let speed = 998.5 * std::f64::consts::PI / 30.0;
+    let speed = 998.5 * RAD_S_PER_RPM;
     assert!((r.last().w_R - speed).abs() < 1e-9);
 }
 

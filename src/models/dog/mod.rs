@@ -24,9 +24,6 @@ use crate::variables::{EnumType, Meta, Num};
 use super::running::Running;
 use super::shared::{self, *};
 
-const RPM: f64 = std::f64::consts::PI / 30.0;
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
 pub static TORQUE_TRANSMISSION_MODEL: EnumType = EnumType {
     name: "TorqueTransmissionModel",
     description: "How the dog clutch transmits torque",
@@ -165,13 +162,13 @@ model_variables! {
         /// Inertia of the hub side H
         J_H: f64 = 0.01, Meta::parameter(&INERTIA);
         /// Initial speed of the ring shaft R
-        w_R_start: f64 = 1000.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
+        w_R_start: f64 = 1000.0 * RAD_S_PER_RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Initial speed of the hub shaft H
-        w_H_start: f64 = 997.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
+        w_H_start: f64 = 997.0 * RAD_S_PER_RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Torque transmission model
         torque_transmission_model: i32 = 1, Meta::enum_parameter(&TORQUE_TRANSMISSION_MODEL);
         /// Engagement speed threshold: the teeth engage only below this relative speed (TwoMode, DynamicModal)
-        w_threshold: f64 = 5.0 * RPM, Meta::parameter(&ANGULAR_VELOCITY);
+        w_threshold: f64 = 5.0 * RAD_S_PER_RPM, Meta::parameter(&ANGULAR_VELOCITY);
         /// Thermal port (FrictionClutchApproximation)
         has_thermal_port: bool = false, Meta::boolean_parameter();
         /// Clutch teeth mean radius
@@ -191,7 +188,7 @@ model_variables! {
         /// Number of teeth (integer valued, DynamicWithBacklash)
         teeth_count: f64 = 6.0, Meta::parameter(&DIMENSIONLESS);
         /// Rotational backlash, the total play between the teeth (DynamicWithBacklash)
-        delta_phi_backlash: f64 = 10.0 * DEG, Meta::parameter(&ANGLE);
+        delta_phi_backlash: f64 = 10.0 * RAD_PER_DEG, Meta::parameter(&ANGLE);
         /// Torsional stiffness of the teeth in contact (DynamicWithBacklash)
         k_backlash: f64 = 1e7, Meta::parameter(&ROTATIONAL_STIFFNESS);
         /// Torsional damping of the teeth in contact (DynamicWithBacklash)

@@ -5,7 +5,8 @@ use clutch_fmu::instance::Model;
 use clutch_fmu::models::cone::{Cone, ConeVariables};
 
 use crate::plot::{self, Panel};
-use crate::runs::{self, RPM, flag, series};
+use crate::runs::{self, flag, series};
+use clutch_fmu::variables::units::RPM_PER_RAD_S;
 
 /// Simulates `v` as [`runs::simulate`] does with Cone.
 fn simulate(
@@ -50,13 +51,13 @@ fn default_run() -> Result<(&'static str, String), String> {
         Panel {
             y_label: "speed [rpm]",
             series: vec![
-                ("w_B", series(&rows, |v| v.w_B * RPM)),
-                ("w_F", series(&rows, |v| v.w_F * RPM)),
+                ("w_B", series(&rows, |v| v.w_B * RPM_PER_RAD_S)),
+                ("w_F", series(&rows, |v| v.w_F * RPM_PER_RAD_S)),
             ],
         },
         Panel {
             y_label: "slip w [rpm]",
-            series: vec![("w", series(&rows, |v| v.w * RPM))],
+            series: vec![("w", series(&rows, |v| v.w * RPM_PER_RAD_S))],
         },
         Panel {
             y_label: "torque [N.m]",
@@ -88,7 +89,7 @@ fn velocity_table_run() -> Result<(&'static str, String), String> {
         let v = ConeVariables {
             friction_model: VELOCITY_DEPENDENT,
             interpolation_method: interpolation,
-            w_B_start: 2500.0 / RPM,
+            w_B_start: 2500.0 / RPM_PER_RAD_S,
             ..ConeVariables::default()
         };
         simulate(v, 1e-3, 0.4, |_, _| {})
@@ -100,8 +101,8 @@ fn velocity_table_run() -> Result<(&'static str, String), String> {
         Panel {
             y_label: "slip |w| [rpm]",
             series: vec![
-                ("Linear", series(&linear, |v| v.w.abs() * RPM)),
-                ("Smooth", series(&smooth, |v| v.w.abs() * RPM)),
+                ("Linear", series(&linear, |v| v.w.abs() * RPM_PER_RAD_S)),
+                ("Smooth", series(&smooth, |v| v.w.abs() * RPM_PER_RAD_S)),
             ],
         },
         Panel {
@@ -169,8 +170,8 @@ fn heating_run() -> Result<(&'static str, String), String> {
         Panel {
             y_label: "speed [rpm]",
             series: vec![
-                ("w_B", series(&rows, |v| v.w_B * RPM)),
-                ("w_F", series(&rows, |v| v.w_F * RPM)),
+                ("w_B", series(&rows, |v| v.w_B * RPM_PER_RAD_S)),
+                ("w_F", series(&rows, |v| v.w_F * RPM_PER_RAD_S)),
             ],
         },
         Panel {
@@ -211,8 +212,8 @@ fn linkage_run() -> Result<(&'static str, String), String> {
         Panel {
             y_label: "speed [rpm]",
             series: vec![
-                ("w_B", series(&rows, |v| v.w_B * RPM)),
-                ("w_F", series(&rows, |v| v.w_F * RPM)),
+                ("w_B", series(&rows, |v| v.w_B * RPM_PER_RAD_S)),
+                ("w_F", series(&rows, |v| v.w_F * RPM_PER_RAD_S)),
             ],
         },
         Panel {

@@ -7,7 +7,8 @@ use clutch_fmu::instance::Model;
 use clutch_fmu::models::dog::{Dog, DogVariables};
 
 use crate::plot::{self, Panel};
-use crate::runs::{self, RPM, flag, series};
+use crate::runs::{self, flag, series};
+use clutch_fmu::variables::units::{DEG_PER_RAD, RAD_PER_DEG, RPM_PER_RAD_S};
 
 type Rows = runs::Rows<DogVariables>;
 
@@ -45,8 +46,8 @@ fn speeds(rows: &Rows) -> Panel {
     Panel {
         y_label: "speed [rpm]",
         series: vec![
-            ("w_R", series(rows, |v| v.w_R * RPM)),
-            ("w_H", series(rows, |v| v.w_H * RPM)),
+            ("w_R", series(rows, |v| v.w_R * RPM_PER_RAD_S)),
+            ("w_H", series(rows, |v| v.w_H * RPM_PER_RAD_S)),
         ],
     }
 }
@@ -83,7 +84,7 @@ fn default_run() -> Result<(&'static str, String), String> {
 /// Two-mode: a shift command at 20 ms while the hub is still 100 rpm slow; it waits.
 fn gear_shift() -> Result<(&'static str, String), String> {
     let v = DogVariables {
-        w_H_start: 900.0 / RPM,
+        w_H_start: 900.0 / RPM_PER_RAD_S,
         S: 0.0,
         tau_H: 2.0,
         ..DogVariables::default()
@@ -96,8 +97,11 @@ fn gear_shift() -> Result<(&'static str, String), String> {
         Panel {
             y_label: "|w| [rpm]",
             series: vec![
-                ("|w|", series(&rows, |v| v.w.abs() * RPM)),
-                ("w_threshold", series(&rows, |v| v.w_threshold * RPM)),
+                ("|w|", series(&rows, |v| v.w.abs() * RPM_PER_RAD_S)),
+                (
+                    "w_threshold",
+                    series(&rows, |v| v.w_threshold * RPM_PER_RAD_S),
+                ),
             ],
         },
         Panel {
@@ -165,12 +169,11 @@ fn friction_engagement() -> Result<(&'static str, String), String> {
 
 /// Dynamic with backlash: blocked on the tooth tips, aligned, then impacts under load.
 fn backlash_engagement() -> Result<(&'static str, String), String> {
-    let deg = std::f64::consts::PI / 180.0;
     let v = DogVariables {
         torque_transmission_model: DYNAMIC_WITH_BACKLASH,
         w_R_start: 100.0,
         w_H_start: 110.0,
-        delta_phi_start: 20.0 * deg,
+        delta_phi_start: 20.0 * RAD_PER_DEG,
         tau_R: 5.0,
         tau_H: -3.0,
         ..DogVariables::default()
@@ -179,11 +182,11 @@ fn backlash_engagement() -> Result<(&'static str, String), String> {
     let panels = [
         Panel {
             y_label: "relative angle dphi [deg]",
-            series: vec![("dphi", series(&rows, |v| v.dphi / deg))],
+            series: vec![("dphi", series(&rows, |v| v.dphi * DEG_PER_RAD))],
         },
         Panel {
             y_label: "relative speed w [rpm]",
-            series: vec![("w", series(&rows, |v| v.w * RPM))],
+            series: vec![("w", series(&rows, |v| v.w * RPM_PER_RAD_S))],
         },
         Panel {
             y_label: "torque on the hub [N.m]",
@@ -207,13 +210,12 @@ fn backlash_engagement() -> Result<(&'static str, String), String> {
 /// Dynamic with backlash through the conserving port: held at the blocking stop until the
 /// teeth align, then engaged.
 fn backlash_port_engagement() -> Result<(&'static str, String), String> {
-    let deg = std::f64::consts::PI / 180.0;
     let v = DogVariables {
         torque_transmission_model: DYNAMIC_WITH_BACKLASH,
         shift_linkage_model: CONSERVING_PORT,
         w_R_start: 100.0,
         w_H_start: 110.0,
-        delta_phi_start: 20.0 * deg,
+        delta_phi_start: 20.0 * RAD_PER_DEG,
         tau_R: 5.0,
         tau_H: -3.0,
         F_S: 100.0,
@@ -227,7 +229,7 @@ fn backlash_port_engagement() -> Result<(&'static str, String), String> {
         },
         Panel {
             y_label: "relative angle dphi [deg]",
-            series: vec![("dphi", series(&rows, |v| v.dphi / deg))],
+            series: vec![("dphi", series(&rows, |v| v.dphi * DEG_PER_RAD))],
         },
         Panel {
             y_label: "force on the linkage [N]",
@@ -252,7 +254,6 @@ fn backlash_port_engagement() -> Result<(&'static str, String), String> {
 /// Dynamic with backlash through the conserving port: pulled out with the same force, loaded
 /// and unloaded.
 fn backlash_pull_out() -> Result<(&'static str, String), String> {
-    let deg = std::f64::consts::PI / 180.0;
     let run = |load: f64| {
         let v = DogVariables {
             torque_transmission_model: DYNAMIC_WITH_BACKLASH,
@@ -260,7 +261,7 @@ fn backlash_pull_out() -> Result<(&'static str, String), String> {
             initial_state: LOCKED,
             w_R_start: 50.0,
             w_H_start: 50.0,
-            delta_phi_start: if load > 0.0 { 5.0 * deg } else { 0.0 },
+            delta_phi_start: if load > 0.0 { 5.0 * RAD_PER_DEG } else { 0.0 },
             tau_H: load,
             ..DogVariables::default()
         };

@@ -4,9 +4,6 @@
 use clutch_fmu::instance::{Experiment, Model};
 use clutch_fmu::integrator::StepReport;
 
-/// rad/s to rpm.
-pub const RPM: f64 = 30.0 / std::f64::consts::PI;
-
 /// Samples `(t, variables)` at the communication points.
 pub type Rows<V> = Vec<(f64, V)>;
 
