@@ -30,12 +30,12 @@ from fmpy.util import write_csv
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402 (after selecting the backend)
 
-from scenarios import slip_zero  # noqa: E402 (scripts/scenarios.py: this script's directory is on sys.path)
+from crossing import zero_crossing  # noqa: E402 (scripts/crossing.py: this script's directory is on sys.path)
+from units import RPM_PER_RAD_S  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CONE_FMU = ROOT / "fmu" / "Cone.fmu"
 DOG_FMU = ROOT / "fmu" / "Dog.fmu"
-RPM = 30.0 / math.pi  # rad/s -> rpm
 
 # The shaft and the grid. With the torque held over each step (the FMUs integrate a held torque
 # exactly) the twist of the shaft follows a linear map per step whose eigenvalues have
@@ -170,16 +170,17 @@ def lock_time(rows):
     """Where the Cone's slip, linear while slipping, reaches zero: extrapolated from the last two
     slipping samples (exact for a linear slip, unlike the first locked sample)."""
     k = int(np.argmax(rows["w"] == 0.0))
-    return slip_zero(rows["time"], rows["w"], k - 2, k - 1)
+    t, w = rows["time"], rows["w"]
+    return zero_crossing(t[k - 2], w[k - 2], t[k - 1], w[k - 1])
 
 
 def plot(rows, ref, png):
     t = rows["time"]
     fig, (ax_w, ax_tau, ax_e) = plt.subplots(3, 1, sharex=True, figsize=(8.0, 8.0), constrained_layout=True)
-    ax_w.plot(t, rows["w_B"] * RPM, label="$w_B$ (Cone, drive shaft B)")
-    ax_w.plot(t, rows["w_F"] * RPM, label="$w_F$ (Cone, driven shaft F)")
-    ax_w.plot(t, rows["w_R"] * RPM, "--", label="$w_R$ (Dog ring R)")
-    ax_w.plot(t, rows["w_H"] * RPM, ":", label="$w_H$ (Dog hub H)")
+    ax_w.plot(t, rows["w_B"] * RPM_PER_RAD_S, label="$w_B$ (Cone, drive shaft B)")
+    ax_w.plot(t, rows["w_F"] * RPM_PER_RAD_S, label="$w_F$ (Cone, driven shaft F)")
+    ax_w.plot(t, rows["w_R"] * RPM_PER_RAD_S, "--", label="$w_R$ (Dog ring R)")
+    ax_w.plot(t, rows["w_H"] * RPM_PER_RAD_S, ":", label="$w_H$ (Dog hub H)")
     ax_w.set_ylabel("speed [rpm]")
     ax_w.legend(loc="lower right")
     ax_tau.plot(t, rows["tau_c"], color="C3", label=r"shaft torque $\tau = K\,(\varphi_F-\varphi_R) + D\,(w_F-w_R)$")
@@ -225,8 +226,9 @@ def main(argv=None):
     t_lock = lock_time(rows)
     print(f"Cone.fmu + Dog.fmu through K = {K:g} N.m/rad, D = {D:g} N.m.s/rad, H = {STEP_NS / 1e9:g} s")
     print(f"  lock            t = {t_lock:.6f} s   (rigid closed form {ref['t_lock']:.6f} s)")
-    print(f"  final speeds    w_B = {rows['w_B'][-1] * RPM:.3f}, w_H = {rows['w_H'][-1] * RPM:.3f} rpm"
-          f"   (closed form {ref['w_final'] * RPM:.3f} rpm)")
+    print(f"  final speeds    w_B = {rows['w_B'][-1] * RPM_PER_RAD_S:.3f}, "
+          f"w_H = {rows['w_H'][-1] * RPM_PER_RAD_S:.3f} rpm"
+          f"   (closed form {ref['w_final'] * RPM_PER_RAD_S:.3f} rpm)")
     print(f"  E_loss of Cone  {rows['E_cone'][-1]:.6f} J   (closed form {ref['E_total'] - ref['E_shaft']:.6f} J)")
     print(f"  into the shaft  {rows['W_c'][-1]:.6f} J   (closed form {ref['E_shaft']:.6f} J)")
     print(f"  written         {args.out / 'coupled.csv'}, {args.out / 'coupled.png'}")

@@ -23,14 +23,15 @@ import matplotlib
 import numpy as np
 from fmpy.util import write_csv
 
-import cosim  # scripts/cosim.py and scripts/scenarios.py: this script's directory is on sys.path
+import cosim  # scripts/cosim.py, scenarios.py, ...: this script's directory is on sys.path
 import scenarios
+from crossing import zero_crossing
+from units import RAD_S_PER_RPM, RPM_PER_RAD_S
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402 (after selecting the backend)
 
 ROOT = Path(__file__).resolve().parents[1]
-RPM = 30.0 / math.pi  # rad/s -> rpm
 
 
 def lock_times(result):
@@ -44,7 +45,8 @@ def lock_times(result):
     t_first = float(result["time"][k])
     if k < 2:
         return t_first, None
-    return t_first, scenarios.slip_zero(result["time"], result["w"], k - 2, k - 1)
+    t, w = result["time"], result["w"]
+    return t_first, zero_crossing(t[k - 2], w[k - 2], t[k - 1], w[k - 1])
 
 
 def plot(result, t_lock, png, title):
@@ -52,12 +54,12 @@ def plot(result, t_lock, png, title):
     fig, axes = plt.subplots(4, 1, sharex=True, figsize=(8.0, 9.0), constrained_layout=True)
     ax_w, ax_slip, ax_tau, ax_lock = axes
 
-    ax_w.plot(t, result["w_B"] * RPM, label="$w_B$ (drive shaft B)")
-    ax_w.plot(t, result["w_F"] * RPM, label="$w_F$ (driven shaft F)")
+    ax_w.plot(t, result["w_B"] * RPM_PER_RAD_S, label="$w_B$ (drive shaft B)")
+    ax_w.plot(t, result["w_F"] * RPM_PER_RAD_S, label="$w_F$ (driven shaft F)")
     ax_w.set_ylabel("speed [rpm]")
     ax_w.legend(loc="right")
 
-    ax_slip.plot(t, result["w"] * RPM, color="C2", label="$w = w_F - w_B$")
+    ax_slip.plot(t, result["w"] * RPM_PER_RAD_S, color="C2", label="$w = w_F - w_B$")
     ax_slip.set_ylabel("slip [rpm]")
     ax_slip.legend(loc="right")
 
@@ -89,13 +91,12 @@ def plot(result, t_lock, png, title):
 def dog_gear_shift(dog_fmu, out):
     """Dog.fmu, two-mode: the hub (900 rpm) is driven up to the ring (1000 rpm) by 2 N.m; the
     shift command S comes at 20 ms and waits until the speed difference is below w_threshold."""
-    rpm = 1.0 / RPM
     # Every input of Dog.fmu (so fmpy does not warn); a repeated time is a jump.
     names = ("tau_R", "tau_H", "S", "x_S", "F_S", "Q_T")
     rows = [(0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0), (0.02, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0),
             (0.02, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0), (0.1, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0)]
     inputs = np.array(rows, dtype=[("time", float)] + [(n, float) for n in names])
-    start = {"w_R_start": 1000 * rpm, "w_H_start": 900 * rpm}
+    start = {"w_R_start": 1000 * RAD_S_PER_RPM, "w_H_start": 900 * RAD_S_PER_RPM}
     result = fmpy.simulate_fmu(str(dog_fmu), start_values=start, input=inputs, stop_time=0.1,
                                output_interval=1e-3)
     csv_path, png_path = out / "dog_gear_shift.csv", out / "dog_gear_shift.png"
@@ -106,11 +107,11 @@ def dog_gear_shift(dog_fmu, out):
     k = int(np.argmax(engaged)) if engaged.any() else None
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8.0, 7.5), constrained_layout=True)
     ax_w, ax_dw, ax_cmd = axes
-    ax_w.plot(t, result["w_R"] * RPM, label="$w_R$ (ring, input shaft)")
-    ax_w.plot(t, result["w_H"] * RPM, label="$w_H$ (hub, output shaft)")
+    ax_w.plot(t, result["w_R"] * RPM_PER_RAD_S, label="$w_R$ (ring, input shaft)")
+    ax_w.plot(t, result["w_H"] * RPM_PER_RAD_S, label="$w_H$ (hub, output shaft)")
     ax_w.set_ylabel("speed [rpm]")
     ax_w.legend(loc="lower right")
-    ax_dw.plot(t, np.abs(result["w"]) * RPM, color="C2", label="$|w| = |w_H - w_R|$")
+    ax_dw.plot(t, np.abs(result["w"]) * RPM_PER_RAD_S, color="C2", label="$|w| = |w_H - w_R|$")
     ax_dw.axhline(5.0, color="C3", linestyle="--", label="w_threshold = 5 rpm")
     ax_dw.set_ylabel("speed difference [rpm]")
     ax_dw.legend(loc="upper right")
@@ -135,7 +136,7 @@ def dog_gear_shift(dog_fmu, out):
     else:
         print(f"  engaged           first engaged sample at t = {t[k]:.3f} s "
               f"(the speed difference fell below 5 rpm inside that step)")
-        print(f"  after engagement  w_R = w_H = {result['w_R'][k] * RPM:.3f} rpm; impact loss "
+        print(f"  after engagement  w_R = w_H = {result['w_R'][k] * RPM_PER_RAD_S:.3f} rpm; impact loss "
               f"E_loss = {result['E_loss'][-1]:.6f} J")
     print(f"  written           {csv_path.relative_to(ROOT) if csv_path.is_relative_to(ROOT) else csv_path}, "
           f"{png_path.relative_to(ROOT) if png_path.is_relative_to(ROOT) else png_path}")
@@ -290,10 +291,10 @@ def scenario_events(scenario, variables, r):
         te = float(t[k])
         if scenario["fmu"] == "Cone":
             i, j = (k - 2, k - 1) if on else (k, k + 1)
-            zero = scenarios.slip_zero(t, r["w"], i, j) if i >= 0 and j < len(t) else None
+            zero = zero_crossing(t[i], r["w"][i], t[j], r["w"][j]) if i >= 0 and j < len(t) else None
             if zero is not None:
                 te = zero
-        details = f" at {r[speed][k] * RPM:.0f} rpm" if on else ""
+        details = f" at {r[speed][k] * RPM_PER_RAD_S:.0f} rpm" if on else ""
         if np.ptp(r["T"]) > 0:
             details += f", T = {np.interp(te, t, r['T']) - 273.15:.1f} °C"
         events.append((te, what, details))
@@ -442,15 +443,15 @@ def main(argv=None):
     print(f"{md.modelName}.fmu default experiment: t = {float(experiment.startTime):g} .. "
           f"{float(experiment.stopTime):g} s, communication step {float(experiment.stepSize):g} s")
     w0 = result["w"][0]
-    print(f"  initial speeds    w_B = {result['w_B'][0] * RPM:.1f} rpm, w_F = {result['w_F'][0] * RPM:.1f} rpm "
-          f"(slip {w0 * RPM:.1f} rpm)")
+    print(f"  initial speeds    w_B = {result['w_B'][0] * RPM_PER_RAD_S:.1f} rpm, "
+          f"w_F = {result['w_F'][0] * RPM_PER_RAD_S:.1f} rpm (slip {w0 * RPM_PER_RAD_S:.1f} rpm)")
     if t_first is None:
         print("  lock              none: the clutch is still slipping at the end")
     else:
         print(f"  lock              first locked sample at t = {t_first:.6f} s")
         if t_sharp is not None:
             print(f"                    slip extrapolated to zero at t = {t_sharp:.9f} s")
-        print(f"  final speed       w_B = w_F = {result['w_B'][-1] * RPM:.3f} rpm")
+        print(f"  final speed       w_B = w_F = {result['w_B'][-1] * RPM_PER_RAD_S:.3f} rpm")
     print(f"  dissipated energy E_loss = {result['E_loss'][-1]:.6f} J at t = {result['time'][-1]:g} s")
     print(f"  written           {csv_path.relative_to(ROOT) if csv_path.is_relative_to(ROOT) else csv_path}, "
           f"{png_path.relative_to(ROOT) if png_path.is_relative_to(ROOT) else png_path}")

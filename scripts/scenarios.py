@@ -1,6 +1,5 @@
 """The scenario library in scenarios/ (format: scenarios/README.md): loading a scenario, the one
-fmpy command line that runs it, and reading its input and result files; and slip_zero, the lock
-time read off a result, which scripts/demo.py and scripts/cosim.py share.
+fmpy command line that runs it, and reading its input and result files.
 
 The command line is the interface: scripts/demo.py runs it, tests/python/test_scenarios.py runs
 it and checks the physics, and README.md shows it. Everything here builds or reads exactly what
@@ -107,15 +106,6 @@ def read_result(path):
         else:
             result[column] = np.array(cells, dtype=float)
     return result
-
-
-def slip_zero(t, w, i, j):
-    """Time where the straight line through the samples i and j of the slip w crosses zero
-    (None when they are equal): the lock or unlock instant, for a slip that is linear there
-    (exact then, unlike the first sample in the new state)."""
-    if w[j] == w[i]:
-        return None
-    return float(t[j] - w[j] * (t[j] - t[i]) / (w[j] - w[i]))
 
 
 if __name__ == "__main__":

@@ -1,11 +1,15 @@
 """Shared fixtures and helpers for the Python tests of the packed FMUs (run `scripts/build` first).
 
 The closed forms here are the tests' own (from shared/spec), kept apart from scripts/, whose
-results the tests check.
+results the tests check. What is only a way of reading a result or writing a number, the
+zero crossing through two samples (scripts/crossing.py) and the unit conversions
+(scripts/units.py), the tests share with scripts/: this file puts scripts/ on sys.path for
+every test module.
 """
 
 import math
 import shutil
+import sys
 from pathlib import Path
 
 import fmpy
@@ -14,6 +18,9 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+from crossing import zero_crossing  # noqa: E402 (scripts/crossing.py, after its directory is on sys.path)
+
 CONE_FMU = ROOT / "fmu" / "Cone.fmu"
 DOG_FMU = ROOT / "fmu" / "Dog.fmu"
 
@@ -75,7 +82,9 @@ def slip_zero_time(t, w, k=None):
     if k is None:
         k = int(np.argmax(np.asarray(w) == 0.0))
     assert k >= 2, "locks after at least two slipping samples"
-    return float(t[k - 1] - w[k - 1] * (t[k - 1] - t[k - 2]) / (w[k - 1] - w[k - 2]))
+    crossing = zero_crossing(t[k - 2], w[k - 2], t[k - 1], w[k - 1])
+    assert crossing is not None, "the two slipping samples have the same slip"
+    return crossing
 
 
 def fmpy_file_run(fmu, start_values, input_file, stop_time, step):

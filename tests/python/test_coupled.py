@@ -41,7 +41,6 @@ rad/s at H = 1e-3 and 0.0055 at 1e-4.
 """
 
 import math
-import sys
 
 import fmpy
 import numpy as np
@@ -52,14 +51,13 @@ from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
-from conftest import ROOT, cone_lock, fmu_defaults, slip_zero_time
+from conftest import cone_lock, fmu_defaults, slip_zero_time
+import cosim  # scripts/cosim.py (conftest.py puts scripts/ on sys.path)
+from units import RAD_S_PER_RPM
 
 EXACT = 1e-9
 EVENT_TIME_TOL = 1e-9  # s
 SPEEDS = ("w_B", "w_F", "w_R", "w_H")
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import cosim  # noqa: E402 (scripts/cosim.py, after its directory is on sys.path)
 
 log_output_level(CosimLogLevel.WARNING)  # libcosimpy's default, TRACE, logs every FMU step
 
@@ -254,7 +252,7 @@ def test_the_script_writes_the_csv_and_the_plot(coupled, tmp_path, capsys):
 #   B + F + R + H is exactly L0 + tau_H t at every communication point, before and after.
 # t_lock and t_e lie 0.60 and 0.43 of a step past a communication point and 68 ms apart, and the
 # run ends 117 ms after t_e (e^-26 of the engagement's oscillation).
-SHIFT = {"J_H": 0.02, "w_H_start": 1400.0 / cosim.RPM, "tau_H": -2.0}
+SHIFT = {"J_H": 0.02, "w_H_start": 1400.0 * RAD_S_PER_RPM, "tau_H": -2.0}
 
 
 @pytest.fixture(scope="module")

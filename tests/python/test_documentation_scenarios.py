@@ -17,9 +17,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import scenarios  # noqa: E402 (scripts/ is not a package)
+import scenarios  # scripts/scenarios.py (conftest.py puts scripts/ on sys.path)
 
 
 def documentation(fmu):

@@ -75,6 +75,7 @@ from numpy.polynomial import Polynomial
 from scipy.integrate import solve_ivp
 
 from test_cone_acceptance import assert_close, common_rows, first_index, held_inputs
+from units import RAD_S_PER_RPM  # scripts/units.py (conftest.py puts scripts/ on sys.path)
 
 EXACT = 1e-9
 EVENT_TIME_TOL = 1e-9  # s
@@ -98,7 +99,7 @@ DIR = {POSITIVE: 1.0, NEGATIVE: -1.0}
 # Geometry (the defaults, set explicitly): clearance g, tooth height h, overlap threshold z
 G, HT, Z = 0.003, 0.01, 0.003  # m
 GEOMETRY = dict(ring_hub_backlash=G, tooth_height=HT, overlap_length_threshold=Z)
-W_THRESHOLD = 5 * math.pi / 30  # 5 rpm, the default engagement speed threshold
+W_THRESHOLD = 5 * RAD_S_PER_RPM  # 5 rpm, the default engagement speed threshold
 R_TEETH = 0.05  # teeth_mean_radius default, m
 # Conserving-port linkage defaults: viscous coefficient b, stop stiffness k and damping c
 B_LINK, K_STOP, C_STOP = 100.0, 1e6, 1000.0
@@ -238,7 +239,7 @@ def test_default_run_engages_at_once(dog_fmu_path):
     jr, jh = float(start["J_R"]), float(start["J_H"])
     wr0, wh0 = float(start["w_R_start"]), float(start["w_H_start"])
     assert (jr, jh) == (0.01, 0.01)
-    assert_close([wr0, wh0], [1000 * math.pi / 30, 997 * math.pi / 30], rtol=COPY, atol=0, what="start speeds")
+    assert_close([wr0, wh0], [1000 * RAD_S_PER_RPM, 997 * RAD_S_PER_RPM], rtol=COPY, atol=0, what="start speeds")
     assert_close(float(start["w_threshold"]), W_THRESHOLD, rtol=COPY, atol=0, what="w_threshold")
     assert abs(wr0 - wh0) < W_THRESHOLD
 
@@ -252,7 +253,7 @@ def test_default_run_engages_at_once(dog_fmu_path):
     assert math.isclose(t[-1], float(md.defaultExperiment.stopTime), abs_tol=1e-12) and len(t) > 10
     # Engaged from the row at t = 0 on, the speeds merged conserving momentum:
     # E_loss = J_R J_H / (J_R + J_H) (3 rpm)^2 / 2 = 0.005 kg.m2 * (pi/10 rad/s)^2 / 2 = 2.467e-4 J.
-    e_expected = jr * jh / (jr + jh) * (3 * math.pi / 30) ** 2 / 2
+    e_expected = jr * jh / (jr + jh) * (3 * RAD_S_PER_RPM) ** 2 / 2
     assert abs(e_expected - 2.4674011002723e-4) < 1e-16
     assert_close(r["E_loss"], e_expected, rtol=EXACT, atol=0, what="default E_loss")
     wm = (jr * wr0 + jh * wh0) / (jr + jh)

@@ -21,11 +21,11 @@ import pytest
 from scipy.optimize import brentq
 
 from test_dog_acceptance import EVENT_TIME_TOL, EXACT, event_times, simulate
+from units import RAD_PER_DEG, RAD_S_PER_RPM  # scripts/units.py (conftest.py puts scripts/ on sys.path)
 
-DEG = math.pi / 180.0
 BACKLASH, MODAL = 3, 4  # TorqueTransmissionModel values
 LOCKED = 2  # InitialState value
-B = 5.0 * DEG  # half of the default delta_phi_backlash (10 deg)
+B = 5.0 * RAD_PER_DEG  # half of the default delta_phi_backlash (10 deg)
 J_EFF = 0.005  # J_R = J_H = 0.01 (defaults)
 
 
@@ -115,16 +115,16 @@ def test_backlash_engagement_waits_for_alignment(dog, h):
         "torque_transmission_model": BACKLASH,
         "w_R_start": 100.0,
         "w_H_start": 110.0,
-        "delta_phi_start": 20.0 * DEG,
+        "delta_phi_start": 20.0 * RAD_PER_DEG,
     }
     r = run(dog, start, h, 0.07)
-    t_align = 35.0 * DEG / 10.0
+    t_align = 35.0 * RAD_PER_DEG / 10.0
     before = r["time"] < t_align - h
     assert np.all(r["mode"][before] == 1) and np.all(r["tau"][before] == 0.0)
     after = r["time"] > t_align
     assert np.all(r["mode"][after] == 2)
     # Free play in the gap: dphi = 20 deg + 10 t exactly (no torque, no contact yet).
-    assert np.allclose(r["dphi"], 20.0 * DEG + 10.0 * r["time"], rtol=0, atol=1e-12)
+    assert np.allclose(r["dphi"], 20.0 * RAD_PER_DEG + 10.0 * r["time"], rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("h", [1e-4, 1e-3])
@@ -132,7 +132,7 @@ def test_modal_blocked_until_the_speeds_are_close(dog, h):
     # J = 0.01 each, the hub 10 rad/s slow and driven by 2 N.m (200 rad/s^2), F_S = 100 N:
     # the linkage meets the block at 3 mm after 1.5 ms and is held there; it is released when
     # |w| < w_threshold, at t = (10 - w_th) / 200, and the teeth engage 1.5 ms later.
-    w_th = 5.0 * math.pi / 30.0
+    w_th = 5.0 * RAD_S_PER_RPM
     start = {"torque_transmission_model": MODAL, "w_R_start": 100.0, "w_H_start": 90.0}
     r = run(dog, start, h, 0.1, tau_H=2.0, F_S=100.0)
     t_slow = (10.0 - w_th) / 200.0
@@ -194,10 +194,10 @@ def test_backlash_port_held_at_the_teeth_until_they_align(dog, h):
     # at 20 deg, the hub 10 rad/s faster: the blocking stop holds the linkage, its penetration
     # relaxing to F / k at k / (b + c), until the gap edge at 55 deg comes round; then the
     # linkage travels the rest of z at 1 m/s and the teeth latch.
-    start = {**BACKLASH_PORT, "w_R_start": 100.0, "w_H_start": 110.0, "delta_phi_start": 20.0 * DEG}
+    start = {**BACKLASH_PORT, "w_R_start": 100.0, "w_H_start": 110.0, "delta_phi_start": 20.0 * RAD_PER_DEG}
     log = []
     r, _ = simulate(dog, start, [(0.0, {"F_S": 100.0}), (0.1, {"F_S": 100.0})], h, 0.1, log=log)
-    t_meet, t_align = G / 1.0, 35.0 * DEG / 10.0
+    t_meet, t_align = G / 1.0, 35.0 * RAD_PER_DEG / 10.0
 
     def penetration(t):
         return 100.0 / K_STOP * -np.expm1(-K_STOP / (B_LINK + C_STOP) * (t - t_meet))

@@ -36,7 +36,6 @@ What libcosim does differently, found here (README "Other importers", "OSP libco
 """
 
 import json
-import math
 import re
 import subprocess
 import sys
@@ -54,11 +53,11 @@ from libcosimpy.CosimSlave import CosimLocalSlave
 from libcosimpy._internal import get_last_error_message
 
 from conftest import cone_lock, fmu_defaults, slip_zero_time
+from units import RAD_S_PER_RPM, RPM_PER_RAD_S  # scripts/units.py (conftest.py puts scripts/ on sys.path)
 
 SAME = 1e-12
 EXACT = 1e-9
 EVENT_TIME_TOL = 1e-9  # s
-RPM = math.pi / 30.0  # rpm -> rad/s
 H_NS = 1_000_000  # the DefaultExperiment stepSize of both FMUs, 1e-3 s
 
 # libcosimpy logs at TRACE by default (the FMI Library's debug messages, a line per FMU step):
@@ -236,7 +235,7 @@ def test_cone_default_experiment(cone, cone_fmu_path):
     assert lc["w_B"][-1] == pytest.approx(ref["w_lock"], rel=EXACT)
     assert lc["w_F"][-1] == pytest.approx(ref["w_lock"], rel=EXACT)
     assert lc["E_loss"][-1] == pytest.approx(ref["E_loss"], rel=EXACT)
-    assert (round(ref["t_slip"], 4), round(ref["w_lock"] / RPM), round(ref["E_loss"], 1)) == (0.1637, 1214, 78.3)
+    assert (round(ref["t_slip"], 4), round(ref["w_lock"] * RPM_PER_RAD_S), round(ref["E_loss"], 1)) == (0.1637, 1214, 78.3)
 
 
 def test_dog_default_engages_at_once(dog, dog_fmu_path):
@@ -259,7 +258,7 @@ def test_dog_start_values_and_a_shift_command_that_waits(dog, dog_fmu_path):
     md = dog.model_description
     d = fmu_defaults(md)
     j_r, j_h, w_r, w_thr = 0.02, d["J_H"], d["w_R_start"], d["w_threshold"]
-    w_h, tau_h = 900 * RPM, 2.0
+    w_h, tau_h = 900 * RAD_S_PER_RPM, 2.0
     start_values = {"J_R": j_r, "w_H_start": w_h}
     lc = libcosim_run(dog_fmu_path, {**start_values, "S": 0.0, "tau_H": tau_h}, overrides=[(20_000_000, {"S": 1.0})])
     table = dog.input_table((0.0, {"tau_H": tau_h}), (0.02, {"tau_H": tau_h}),

@@ -21,9 +21,7 @@ import numpy as np
 import pytest
 
 from conftest import CONE_FMU, DOG_FMU, ROOT, cone_lock, fmu_defaults, r_eff, slip_zero_time
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import scenarios  # noqa: E402 (scripts/scenarios.py, after its directory is on sys.path)
+import scenarios  # scripts/scenarios.py (conftest.py puts scripts/ on sys.path)
 
 README = ROOT / "README.md"
 # The venv's fmpy, beside the interpreter that runs the tests.

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import CONE_FMU, DOG_FMU, fmu_defaults, r_eff
+from conftest import CONE_FMU, DOG_FMU, fmu_defaults, r_eff, slip_zero_time
 
 FOLDER = "extra/org.fmi-standard.fmi-ls-ref"
 LS = "{http://fmi-standard.org/fmi-ls-manifest}"
@@ -80,9 +80,7 @@ def test_the_cone_reference_result_is_right():
 
     t_lock = (wb0 - wf0) / (tau_k * (1 / jb + 1 / jf))
     k = int(np.argmax(r["locked"].to_numpy() == 1))
-    (t_a, t_b), (w_a, w_b) = r["time"].iloc[k - 2:k], r["w"].iloc[k - 2:k]
-    crossing = t_b - w_b * (t_b - t_a) / (w_b - w_a)
-    assert abs(crossing - t_lock) < 1e-9
+    assert abs(slip_zero_time(r["time"].to_numpy(), r["w"].to_numpy(), k) - t_lock) < 1e-9
     assert r["time"].iloc[k - 1] < t_lock <= r["time"].iloc[k]
 
 

@@ -11,13 +11,13 @@ scripts/test builds the example (`cargo build --release --example rust_importer`
 """
 
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 from fmpy.util import read_csv
 
 from conftest import CONE_FMU, DOG_FMU, ROOT, fmpy_file_run
+import scenarios  # scripts/scenarios.py (conftest.py puts scripts/ on sys.path)
 
 IMPORTER = ROOT / "target" / "release" / "examples" / "rust_importer"
 
@@ -115,10 +115,6 @@ def test_a_bad_start_value_name_fails_with_a_message(tmp_path):
                           capture_output=True, text=True)
     assert done.returncode != 0
     assert "no_such" in done.stderr
-
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import scenarios  # noqa: E402 (scripts/ is not a package)
 
 
 @pytest.mark.parametrize("name", scenarios.names())

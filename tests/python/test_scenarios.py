@@ -28,7 +28,6 @@ derived next to them.
 
 import math
 import shlex
-import sys
 from collections import namedtuple
 
 import fmpy
@@ -39,15 +38,15 @@ from scipy.optimize import brentq
 
 from conftest import ROOT, packed_fmu, r_eff, slip_zero_time
 from test_cone_acceptance import assert_close, held_inputs
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import scenarios  # noqa: E402 (scripts/scenarios.py, after its directory is on sys.path)
+# scripts/ (conftest.py puts it on sys.path)
+import scenarios
+from crossing import zero_crossing
+from units import RAD_PER_DEG, RAD_S_PER_RPM
 
 EXACT = 1e-9
 EVENT_TIME_TOL = 1e-9  # s
 RTOL_INTEGRATOR = 1e-6
 NEAR_EVENT = 1e-9  # s: rows this close to an event may show either side of it
-RPM = math.pi / 30.0  # 1 rpm in rad/s
 
 NAMES = scenarios.names()
 SHAFTS = {"Cone": ("B", "F"), "Dog": ("R", "H")}  # (base, follower): w = w_follower - w_base
@@ -55,11 +54,11 @@ SHAFTS = {"Cone": ("B", "F"), "Dog": ("R", "H")}  # (base, follower): w = w_foll
 # Parameter defaults of interface.md, cone.md section 7 and dog.md section 7, for the parameters
 # a scenario leaves at their default.
 SPEC_DEFAULTS = {
-    "Cone": dict(d_o=0.15, d_i=0.10, alpha=math.radians(12.0), F_threshold=1.0, c_visc=0.0,
+    "Cone": dict(d_o=0.15, d_i=0.10, alpha=12.0 * RAD_PER_DEG, F_threshold=1.0, c_visc=0.0,
                  k_hard_stop=1e6, c_hard_stop=1000.0, temperature_start=300.0),
-    "Dog": dict(w_threshold=5 * RPM, ring_hub_backlash=0.003, tooth_height=0.01, overlap_length_threshold=0.003,
+    "Dog": dict(w_threshold=5 * RAD_S_PER_RPM, ring_hub_backlash=0.003, tooth_height=0.01, overlap_length_threshold=0.003,
                 k_engagement=1e7, C_engagement=300.0, v_static_contact_threshold=0.1,
-                delta_phi_backlash=math.radians(10.0), k_backlash=1e7, C_backlash=100.0, delta_phi_start=0.0),
+                delta_phi_backlash=10.0 * RAD_PER_DEG, k_backlash=1e7, C_backlash=100.0, delta_phi_start=0.0),
 }
 
 Run = namedtuple("Run", "scenario table r printed")
@@ -383,7 +382,7 @@ def test_dog_shift_engages_only_after_the_speeds_match(runs):
     # |w| falls below w_threshold (the slip is linear within each step) at t_match.
     k_m = int(np.argmax(np.abs(slip) < w_th))
     assert k_m > 0 and abs(slip[0]) > 50 * w_th
-    t_match = t[k_m - 1] + (abs(slip[k_m - 1]) - w_th) / (abs(slip[k_m - 1]) - abs(slip[k_m])) * (t[k_m] - t[k_m - 1])
+    t_match = zero_crossing(t[k_m - 1], abs(slip[k_m - 1]) - w_th, t[k_m], abs(slip[k_m]) - w_th)
 
     # The linkage (dog.md sections 5, 6): F_S jumps to F at t_F; free at v = F / b_free until the
     # tooth tips at x_e = g; blocked (|w| >= w_threshold), the block pushes back with
