@@ -16,6 +16,7 @@ import fmpy
 from fmpy.util import read_csv
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -43,10 +44,33 @@ def fmu_defaults(model):
 
 
 def r_eff(d_o, d_i, alpha):
-    """The Cone's effective radius with the wedge factor of the cone (cone.md section 2): the
-    kinetic torque is tau_K = mu_kinetic F_N r_eff, r_eff = (d_o^3 - d_i^3) / (3 sin(alpha)
-    (d_o^2 - d_i^2))."""
-    return (d_o**3 - d_i**3) / (3 * math.sin(alpha) * (d_o**2 - d_i**2))
+    """The Cone's effective radius, wedge factor included: the kinetic torque is
+    tau_K = mu_kinetic F_N r_eff for the axial force F_N (cone.md section 2).
+
+    Derived here from first principles rather than by the closed form the FMU evaluates (a
+    test that re-implements the formula it checks would share its mistakes). The contact
+    surface is the cone's frustum between the radii d_i / 2 and d_o / 2, its generator at the
+    half-angle alpha to the axis (alpha = 90 deg: a flat disc), under a uniform contact
+    pressure p. Along the generator, s from 0 to (d_o - d_i) / (2 sin(alpha)), the radius is
+    r = d_i / 2 + s sin(alpha) and a ring of width ds has the area dA = 2 pi r ds. The pressure
+    acts along the surface normal, which makes the angle 90 deg - alpha with the axis, so
+    F_N = integral of p sin(alpha) dA; the friction force mu p dA acts along the ring at the
+    lever arm r, so T = integral of mu p r dA; r_eff = T / (mu F_N). The two integrals are
+    computed numerically (scipy's adaptive Gauss-Kronrod quadrature, exact to round-off for
+    these polynomials in s); p and mu cancel and are taken as 1.
+    """
+    r_i = d_i / 2
+    length = (d_o - d_i) / (2 * math.sin(alpha))
+
+    def radius(s):
+        return r_i + s * math.sin(alpha)
+
+    def area(s):  # dA / ds
+        return 2 * math.pi * radius(s)
+
+    axial_force, _ = quad(lambda s: math.sin(alpha) * area(s), 0.0, length)
+    torque, _ = quad(lambda s: radius(s) * area(s), 0.0, length)
+    return torque / axial_force
 
 
 def cone_lock(p, normal_force=None):

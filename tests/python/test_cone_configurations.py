@@ -43,7 +43,9 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.interpolate import Akima1DInterpolator
 
+from conftest import r_eff
 from test_cone_acceptance import assert_close, check_invariants, held_inputs
+from units import RAD_PER_DEG
 
 EXACT = 1e-9
 EVENT_TIME_TOL = 1e-9  # s
@@ -75,6 +77,15 @@ def vector(name, values):
 
 def matrix(name, rows):
     return {f"{name}[{i + 1},{j + 1}]": float(v) for i, row in enumerate(rows) for j, v in enumerate(row)}
+
+
+def test_effective_radius_from_the_contact_integral():
+    """conftest.r_eff, the friction torque of uniform pressure integrated over the contact
+    surface: the published default (cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m)
+    and the unit-radius geometry of every case here, a flat disc of radius R = 1.5 m, whose
+    torque over axial force is (2/3) R^3 / R^2 = 1 m (exactly, to round-off)."""
+    assert abs(r_eff(0.15, 0.10, 12 * RAD_PER_DEG) - 0.30462) <= 5e-6
+    assert abs(r_eff(**UNIT_RADIUS) - 1.0) <= 1e-15
 
 
 def simulate_logged(cone, start_values, input_table, step_size, stop_time, log):
