@@ -235,7 +235,8 @@ def test_cone_default_experiment(cone, cone_fmu_path):
     assert lc["w_B"][-1] == pytest.approx(ref["w_lock"], rel=EXACT)
     assert lc["w_F"][-1] == pytest.approx(ref["w_lock"], rel=EXACT)
     assert lc["E_loss"][-1] == pytest.approx(ref["E_loss"], rel=EXACT)
-    assert (round(ref["t_slip"], 4), round(ref["w_lock"] * RPM_PER_RAD_S), round(ref["E_loss"], 1)) == (0.1637, 1214, 78.3)
+    rounded = (round(ref["t_slip"], 4), round(ref["w_lock"] * RPM_PER_RAD_S), round(ref["E_loss"], 1))
+    assert rounded == (0.1637, 1214, 78.3)
 
 
 def test_dog_default_engages_at_once(dog, dog_fmu_path):

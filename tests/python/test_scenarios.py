@@ -56,8 +56,8 @@ SHAFTS = {"Cone": ("B", "F"), "Dog": ("R", "H")}  # (base, follower): w = w_foll
 SPEC_DEFAULTS = {
     "Cone": dict(d_o=0.15, d_i=0.10, alpha=12.0 * RAD_PER_DEG, F_threshold=1.0, c_visc=0.0,
                  k_hard_stop=1e6, c_hard_stop=1000.0, temperature_start=300.0),
-    "Dog": dict(w_threshold=5 * RAD_S_PER_RPM, ring_hub_backlash=0.003, tooth_height=0.01, overlap_length_threshold=0.003,
-                k_engagement=1e7, C_engagement=300.0, v_static_contact_threshold=0.1,
+    "Dog": dict(w_threshold=5 * RAD_S_PER_RPM, ring_hub_backlash=0.003, tooth_height=0.01,
+                overlap_length_threshold=0.003, k_engagement=1e7, C_engagement=300.0, v_static_contact_threshold=0.1,
                 delta_phi_backlash=10.0 * RAD_PER_DEG, k_backlash=1e7, C_backlash=100.0, delta_phi_start=0.0),
 }
 
