@@ -1,4 +1,5 @@
-"""Tests of scripts/sweep.py, parameter sweeps of the packed fmu/Cone.fmu on Dask.
+"""Tests of scripts/sweep (the package scripts/clutch_sweep/), parameter sweeps of the packed
+fmu/Cone.fmu on Dask.
 
 One small grid (normal force N x kinetic coefficient mu_kinetic, 4 x 3 = 12 runs of 0.1 s) is
 simulated on a real LocalCluster of 2 worker processes and in the serial loop; the tables must
@@ -33,11 +34,15 @@ relative; 1e-9 keeps a margin and would still show any integration error at the 
 default tolerance of 1e-6.
 """
 
+import importlib.util
 import math
+import os
 import socket
 import subprocess
 import sys
+import threading
 import zipfile
+from pathlib import Path
 
 import dask
 import fmpy
@@ -47,9 +52,13 @@ import pytest
 from distributed import Client, LocalCluster
 
 from conftest import ROOT, r_eff as conftest_r_eff
-
-sys.path.insert(0, str(ROOT / "scripts"))
-import sweep  # noqa: E402 (scripts/ is not a package)
+# scripts/ (conftest.py puts it on sys.path)
+from clutch_sweep import SweepError
+from clutch_sweep.cluster import connect, run_dask
+from clutch_sweep.design import build_design
+from clutch_sweep.plots import display, remove_plots
+from clutch_sweep.run import RunConfig, run_serial
+from units import RPM_PER_RAD_S
 
 TIME_TOL = 1e-9  # s
 ROUND_OFF = 1e-12  # s, slack of the t_lock_sample bracket
@@ -72,7 +81,7 @@ def defaults(cone_md):
 
 @pytest.fixture(scope="module")
 def design(cone_md):
-    design, swept = sweep.build_design(cone_md, "Cone.fmu", grid=GRID, sets=SETS)
+    design, swept = build_design(cone_md, "Cone.fmu", grid=GRID, sets=SETS)
     assert swept == ["N", "mu_kinetic"]
     return design
 
@@ -80,8 +89,8 @@ def design(cone_md):
 @pytest.fixture(scope="module")
 def config(cone_md):
     outputs = tuple(v.name for v in cone_md.modelVariables if v.causality == "output")
-    return sweep.RunConfig(stop_time=STOP_TIME, step_size=float(cone_md.defaultExperiment.stepSize),
-                           tolerance=1e-6, outputs=outputs)
+    return RunConfig(stop_time=STOP_TIME, step_size=float(cone_md.defaultExperiment.stepSize),
+                     tolerance=1e-6, outputs=outputs)
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +99,7 @@ def client():
     # work: a guard against a hang, not a measure of speed.
     with dask.config.set({"distributed.comm.timeouts.connect": "300s",
                           "distributed.comm.timeouts.tcp": "300s"}):
-        client = sweep.connect(None, workers=2, timeout=10)
+        client = connect(None, workers=2, timeout=10)
     yield client
     client.close()
     client.cluster.close()
@@ -98,13 +107,13 @@ def client():
 
 @pytest.fixture(scope="module")
 def serial_table(cone_fmu_path, design, config):
-    return sweep.run_serial(cone_fmu_path, design, config, progress=False)
+    return run_serial(cone_fmu_path, design, config, progress=False)
 
 
 @pytest.fixture(scope="module")
 def dask_table(client, cone_fmu_path, design, config):
     # 3 runs per task: 4 tasks, so the rows come back from both workers and out of order.
-    return sweep.run_dask(client, cone_fmu_path, design, config, chunk_size=3, progress=False)
+    return run_dask(client, cone_fmu_path, design, config, chunk_size=3, progress=False)
 
 
 def test_local_cluster_has_two_single_threaded_workers(client):
@@ -121,8 +130,34 @@ def test_a_worker_with_two_threads_gives_the_same_table(cone_fmu_path, design, c
     """`dask worker` starts one thread per core unless told otherwise: simulations running at
     the same time in one process must not share an FMU instance."""
     with LocalCluster(n_workers=1, threads_per_worker=2, dashboard_address=":0") as cluster, Client(cluster) as client:
-        table = sweep.run_dask(client, cone_fmu_path, design, config, chunk_size=1, progress=False)
+        table = run_dask(client, cone_fmu_path, design, config, chunk_size=1, progress=False)
     pd.testing.assert_frame_equal(table, serial_table, check_exact=True)
+
+
+def forget_scripts():
+    """On a worker: scripts/ off the module path and its modules unloaded, as on a machine that
+    has the venv but not this repository. True if clutch_sweep cannot be imported then."""
+    scripts = (ROOT / "scripts").resolve()
+    sys.path[:] = [p for p in sys.path if not p or Path(p).resolve() != scripts]
+    for name in [n for n in sys.modules if n.partition(".")[0] in ("clutch_sweep", "crossing", "units")]:
+        del sys.modules[name]
+    return importlib.util.find_spec("clutch_sweep") is None
+
+
+def test_workers_without_the_code_get_it_from_the_client(cone_fmu_path, design, config, serial_table):
+    """Workers on other machines need no copy of scripts/: the plugin and the tasks carry the
+    package's code (and crossing.py's) by value."""
+    tables = []
+    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=":0") as cluster, Client(cluster) as client:
+        assert all(client.run(forget_scripts).values())
+        # In a thread with a time limit: a worker that cannot unpickle what it is sent stops
+        # taking messages, and the sweep would wait for it forever.
+        sweep = threading.Thread(daemon=True, target=lambda: tables.append(
+            run_dask(client, cone_fmu_path, design, config, progress=False)))
+        sweep.start()
+        sweep.join(timeout=120)
+        assert tables, "the sweep did not finish: the workers cannot unpickle the tasks or the plugin"
+    pd.testing.assert_frame_equal(tables[0], serial_table, check_exact=True)
 
 
 def test_workers_that_cannot_load_the_fmu_give_one_error(client, cone_fmu_path, design, config, tmp_path):
@@ -133,8 +168,8 @@ def test_workers_that_cannot_load_the_fmu_give_one_error(client, cone_fmu_path, 
         for item in source.infolist():
             if not item.filename.startswith("binaries/"):
                 target.writestr(item, source.read(item))
-    with pytest.raises(sweep.SweepError, match="the workers cannot load Cone.fmu.*Cannot find shared library"):
-        sweep.run_dask(client, broken, design, config, progress=False)
+    with pytest.raises(SweepError, match="the workers cannot load Cone.fmu.*Cannot find shared library"):
+        run_dask(client, broken, design, config, progress=False)
     plugins = client.run_on_scheduler(lambda dask_scheduler: list(dask_scheduler.worker_plugins))
     assert not [p for p in plugins if p.startswith("sweep-")]
 
@@ -192,20 +227,20 @@ def test_invalid_combination_is_an_error_row(dask_table):
 
 
 def test_mu_static_as_a_ratio_keeps_every_combination_valid(cone_md, cone_fmu_path, config):
-    design, _ = sweep.build_design(cone_md, "Cone.fmu", grid=["mu_kinetic=0.2,0.4,0.6"],
-                                   sets=["mu_static=1.2*mu_kinetic", "w_F_start=0.5*w_B_start"])
+    design, _ = build_design(cone_md, "Cone.fmu", grid=["mu_kinetic=0.2,0.4,0.6"],
+                             sets=["mu_static=1.2*mu_kinetic", "w_F_start=0.5*w_B_start"])
     np.testing.assert_allclose(design["mu_static"], 1.2 * design["mu_kinetic"], rtol=1e-15)
     # An expression sees the FMU's default start values of the names not swept.
     w_b0 = float(next(v.start for v in cone_md.modelVariables if v.name == "w_B_start"))
     np.testing.assert_allclose(design["w_F_start"], 0.5 * w_b0, rtol=1e-15)
-    table = sweep.run_serial(cone_fmu_path, design, config, progress=False)
+    table = run_serial(cone_fmu_path, design, config, progress=False)
     assert (table["status"] == "ok").all()
 
 
 def test_monte_carlo_design_is_reproducible(cone_md):
     def sample(seed):
-        design, swept = sweep.build_design(cone_md, "Cone.fmu", random=["N=50:400", "mu_kinetic=normal:0.25:0.02"],
-                                           samples=200, seed=seed, sets=["mu_static=1.2*mu_kinetic"])
+        design, swept = build_design(cone_md, "Cone.fmu", random=["N=50:400", "mu_kinetic=normal:0.25:0.02"],
+                                     samples=200, seed=seed, sets=["mu_static=1.2*mu_kinetic"])
         assert swept == ["N", "mu_kinetic"] and len(design) == 200
         return design
 
@@ -219,17 +254,19 @@ def test_monte_carlo_design_is_reproducible(cone_md):
 def test_dog_fmu_sweeps_too(dog_fmu_path):
     """The Dog's default TwoMode clutch engages at once only below its speed threshold (5 rpm)."""
     md = fmpy.read_model_description(str(dog_fmu_path))
-    design, _ = sweep.build_design(md, "Dog.fmu", grid=["w_H_start=990*rpm,997*rpm,1010*rpm"])
+    design, _ = build_design(md, "Dog.fmu", grid=["w_H_start=990*rpm,997*rpm,1010*rpm"])
     outputs = ("locked", "E_loss")
-    table = sweep.run_serial(dog_fmu_path, design, sweep.RunConfig(0.01, 1e-3, 1e-6, outputs), progress=False)
+    table = run_serial(dog_fmu_path, design, RunConfig(0.01, 1e-3, 1e-6, outputs), progress=False)
     assert (table["status"] == "ok").all()
     assert list(table["locked_end"]) == [False, True, False]
     assert table["t_lock_sample"].iloc[1] == 0.0 and table["t_lock_interp"].iloc[1] == 0.0
 
 
 def run_cli(*args):
-    return subprocess.run([sys.executable, str(ROOT / "scripts" / "sweep.py"), "--no-progress", *args],
-                          capture_output=True, text=True, timeout=600)
+    """The command line as scripts/sweep runs it (python -m clutch_sweep, scripts/ on the path)."""
+    path = os.pathsep.join([str(ROOT / "scripts"), *filter(None, [os.environ.get("PYTHONPATH")])])
+    return subprocess.run([sys.executable, "-m", "clutch_sweep", "--no-progress", *args],
+                          env=dict(os.environ, PYTHONPATH=path), capture_output=True, text=True, timeout=600)
 
 
 def test_cli_compare_serial_tables_plots(tmp_path, serial_table):
@@ -269,7 +306,7 @@ def test_a_new_sweep_removes_the_plots_of_the_old_one(tmp_path):
     new, other = tmp_path / "results_E_loss_end.png", tmp_path / "notes_t_lock_sample.png"
     for path in (*old, new, other):
         path.write_bytes(b"png")
-    sweep.remove_plots(table, ["status", "E_loss_end"])
+    remove_plots(table, ["status", "E_loss_end"])
     assert not any(p.exists() for p in (*old, new)) and other.exists()
 
 
@@ -277,15 +314,15 @@ def test_plots_use_the_display_units(dog_fmu_path):
     """A sweep given in rpm is plotted in rpm (the table stays SI); no display unit: SI."""
     md = fmpy.read_model_description(str(dog_fmu_path))
     v = {x.name: x for x in md.modelVariables}
-    factor, offset, unit = sweep.display(md, v["w_H_start"])
-    assert (unit, offset) == ("rpm", 0.0) and factor == pytest.approx(30 / math.pi, rel=1e-12)
-    assert sweep.display(md, v["T"])[1:] == (-273.15, "degC")
-    assert sweep.display(md, v["J_R"]) == (1.0, 0.0, "kg.m2")
+    factor, offset, unit = display(md, v["w_H_start"])
+    assert (unit, offset) == ("rpm", 0.0) and factor == pytest.approx(RPM_PER_RAD_S, rel=1e-12)
+    assert display(md, v["T"])[1:] == (-273.15, "degC")
+    assert display(md, v["J_R"]) == (1.0, 0.0, "kg.m2")
 
 
 def test_unknown_parameter_lists_the_fmu_parameters(cone_md):
-    with pytest.raises(sweep.SweepError) as error:
-        sweep.build_design(cone_md, "Cone.fmu", grid=["mu_kin=0.1:0.3:3"])
+    with pytest.raises(SweepError) as error:
+        build_design(cone_md, "Cone.fmu", grid=["mu_kin=0.1:0.3:3"])
     message = str(error.value)
     assert "no parameter or input 'mu_kin'" in message and "did you mean mu_kinetic" in message
     assert "inputs (held at the value set): tau_B, tau_F, N, F_S, Q_H" in message
@@ -305,8 +342,8 @@ def test_unknown_parameter_lists_the_fmu_parameters(cone_md):
     ("friction_model=1:2:3", "takes integral values only"),
 ])
 def test_bad_range_syntax(cone_md, grid, expected):
-    with pytest.raises(sweep.SweepError, match=expected.replace("(", r"\(").replace("[", r"\[")):
-        sweep.build_design(cone_md, "Cone.fmu", grid=[grid])
+    with pytest.raises(SweepError, match=expected.replace("(", r"\(").replace("[", r"\[")):
+        build_design(cone_md, "Cone.fmu", grid=[grid])
 
 
 def test_unreachable_scheduler_is_one_message():
@@ -314,8 +351,8 @@ def test_unreachable_scheduler_is_one_message():
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     address = f"tcp://127.0.0.1:{port}"
-    with pytest.raises(sweep.SweepError, match=f"cannot reach the Dask scheduler at {address} within 1 s"):
-        sweep.connect(address, workers=None, timeout=1)
+    with pytest.raises(SweepError, match=f"cannot reach the Dask scheduler at {address} within 1 s"):
+        connect(address, workers=None, timeout=1)
 
 
 def test_cli_error_is_one_message_and_exit_status_2():
