@@ -93,12 +93,14 @@ def config(cone_md):
                      tolerance=1e-6, outputs=outputs)
 
 
+# distributed's connect timeouts (30 s by default) raised for a machine busy with other work: a
+# guard against a hang, not a measure of speed.
+PATIENT = {"distributed.comm.timeouts.connect": "300s", "distributed.comm.timeouts.tcp": "300s"}
+
+
 @pytest.fixture(scope="module")
 def client():
-    # distributed's connect timeouts (30 s by default) raised for a machine busy with other
-    # work: a guard against a hang, not a measure of speed.
-    with dask.config.set({"distributed.comm.timeouts.connect": "300s",
-                          "distributed.comm.timeouts.tcp": "300s"}):
+    with dask.config.set(PATIENT):
         client = connect(None, workers=2, timeout=10)
     yield client
     client.close()
@@ -148,14 +150,16 @@ def test_workers_without_the_code_get_it_from_the_client(cone_fmu_path, design, 
     """Workers on other machines need no copy of scripts/: the plugin and the tasks carry the
     package's code (and crossing.py's) by value."""
     tables = []
-    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=":0") as cluster, Client(cluster) as client:
+    with dask.config.set(PATIENT), LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
         assert all(client.run(forget_scripts).values())
-        # In a thread with a time limit: a worker that cannot unpickle what it is sent stops
-        # taking messages, and the sweep would wait for it forever.
+        # In a thread with a hang guard (generous: a busy machine is slow, never this slow): a
+        # worker that cannot unpickle what it is sent stops taking messages, and the sweep
+        # would wait for it forever.
         sweep = threading.Thread(daemon=True, target=lambda: tables.append(
             run_dask(client, cone_fmu_path, design, config, progress=False)))
         sweep.start()
-        sweep.join(timeout=120)
+        sweep.join(timeout=600)
         assert tables, "the sweep did not finish: the workers cannot unpickle the tasks or the plugin"
     pd.testing.assert_frame_equal(tables[0], serial_table, check_exact=True)
 
