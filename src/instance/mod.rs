@@ -14,7 +14,6 @@ use serde::de::DeserializeOwned;
 use crate::integrator::StepReport;
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
-use crate::models::running::Running;
 use crate::variables::{BaseType, Causality, Num, Slot, Value, Variability};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
@@ -83,6 +82,29 @@ impl Default for Experiment {
 /// `1e-12 max(1, |t|)`, never an absolute tolerance).
 pub fn same_time(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A model from its start on: what the instance calls between communication points. The
+/// models implement it once for every Dormand-Prince simulation (`models::running`) and the
+/// backlash model by its own event loop.
+pub trait Running<V> {
+    /// Decides the discrete state at the start time of a model just configured
+    /// ([`crate::instance::Model::configure`]); the changes are recorded in `report` (for
+    /// `logEvents`).
+    fn start(&mut self, v: &V, report: &mut StepReport) -> Result<(), String>;
+    /// Advances to `t_end` with the inputs in `v` held constant.
+    fn do_step(&mut self, v: &V, t_end: f64, report: &mut StepReport) -> Result<(), String>;
+    /// The model's time.
+    fn time(&self) -> f64;
+    /// Writes every output into `v`.
+    fn write_outputs(&self, v: &mut V);
+    /// Integrator statistics (accepted, rejected steps) for `logAll`.
+    fn statistics(&self) -> (u64, u64);
+    /// The dynamic state (see the module documentation), encoded.
+    fn save(&self) -> Result<Vec<u8>, String>;
+    /// Installs a dynamic state that [`Running::save`] encoded, after checking it against this
+    /// configuration; the message names the field, its value and the rule it breaks.
+    fn install(&mut self, state: &[u8]) -> Result<(), String>;
 }
 
 /// A clutch model behind the generic instance.

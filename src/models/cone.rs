@@ -23,8 +23,9 @@ use crate::variables::{Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::friction_clutch::{self, FrictionClutch};
-use super::running::{self, LinkageStart, Running, System};
+use super::running::{self, LinkageStart, System};
 use super::shared::{self, *};
+use crate::instance::Running;
 
 const fn default_matrix() -> [[f64; 10]; 10] {
     let mut m = [[0.0; 10]; 10];

@@ -9,7 +9,7 @@
 
 use super::PANIC_TEST_MESSAGE;
 use super::cone::{Cone, ConeVariables};
-use super::running::Running;
+use crate::instance::Running;
 use crate::instance::{Experiment, Model};
 use crate::integrator::StepReport;
 use crate::model_description::Description;

@@ -1,5 +1,5 @@
 //! The plumbing every model shares behind [`crate::instance::Model`]: a running model
-//! ([`Running`]) starts, steps, writes its outputs, counts its integrator steps, and saves and
+//! ([`Running`], declared by the instance that calls it) starts, steps, writes its outputs, counts its integrator steps, and saves and
 //! installs its dynamic state. The models integrated by Dormand-Prince are a [`Simulation`] of
 //! their hybrid system, which supplies only what is its own ([`System`]: its held inputs, its
 //! start, its outputs, its discrete state); the Dog's backlash model, solved exactly by its own
@@ -26,27 +26,7 @@ use crate::physics::table::Axis;
 use crate::variables::Num;
 
 use super::shared::HeldInputs;
-
-/// A model from its start on: what the instance calls between communication points.
-pub trait Running<V> {
-    /// Decides the discrete state at the start time of a model just configured
-    /// ([`crate::instance::Model::configure`]); the changes are recorded in `report` (for
-    /// `logEvents`).
-    fn start(&mut self, v: &V, report: &mut StepReport) -> Result<(), String>;
-    /// Advances to `t_end` with the inputs in `v` held constant.
-    fn do_step(&mut self, v: &V, t_end: f64, report: &mut StepReport) -> Result<(), String>;
-    /// The model's time.
-    fn time(&self) -> f64;
-    /// Writes every output into `v`.
-    fn write_outputs(&self, v: &mut V);
-    /// Integrator statistics (accepted, rejected steps) for `logAll`.
-    fn statistics(&self) -> (u64, u64);
-    /// The dynamic state (see the module documentation), encoded.
-    fn save(&self) -> Result<Vec<u8>, String>;
-    /// Installs a dynamic state that [`Running::save`] encoded, after checking it against this
-    /// configuration; the message names the field, its value and the rule it breaks.
-    fn install(&mut self, state: &[u8]) -> Result<(), String>;
-}
+use crate::instance::Running;
 
 /// What a hybrid system integrated by Dormand-Prince supplies to run as a model.
 pub trait System<const N: usize>: HeldInputs<N> {

@@ -291,7 +291,7 @@ impl_storage!(i32, Integer);
 impl_storage!(bool, Boolean);
 
 /// Whether a variable declared with `meta` can be stored as `base` (an Enumeration as an
-/// Integer). [`model_variables!`] checks every field with it at compile time.
+/// Integer). [`crate::model_variables!`] checks every field with it at compile time.
 pub const fn fits(base: BaseType, meta: Meta) -> bool {
     meta.kind.base_type() as u8 == base as u8
 }

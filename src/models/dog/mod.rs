@@ -21,8 +21,8 @@ use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
 use crate::variables::{EnumType, Meta, Num};
 
-use super::running::Running;
 use super::shared::{self, *};
+use crate::instance::Running;
 
 pub static TORQUE_TRANSMISSION_MODEL: EnumType = EnumType {
     name: "TorqueTransmissionModel",

@@ -50,8 +50,9 @@ use crate::variables::Num;
 
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
+use crate::instance::Running;
 use crate::integrator::dopri5::Memory;
-use crate::models::running::{self, Running, decode, encode, finite as check_finite};
+use crate::models::running::{self, decode, encode, finite as check_finite};
 use crate::models::shared::*;
 
 /// Passes of the decision at one instant (each changes one part of the discrete state).
