@@ -10,7 +10,7 @@
 //! - the same engagement with each table friction model (VelocityDependent Linear and Smooth,
 //!   with the 100 rad/s breakpoint crossed; TemperatureDependent; TemperatureVelocityDependent
 //!   Smooth), heating, table regions and the lock included;
-//! - heating unlock: numerics.md F3, locked and heated through port H until it unlocks at 0.6 s;
+//! - heating unlock: docs/design/numerics.md F3, locked and heated through port H until it unlocks at 0.6 s;
 //! - linkage engagement: the conserving-port linkage pushed with F_S = 100 N from 0: free
 //!   travel, contact with the cup at 3 ms, the ring stop settling, and the lock;
 //! - Dog two-mode shift: the hub driven up to the ring's speed, the located engagement at
@@ -20,7 +20,7 @@
 //! - Dog dynamic with backlash, solved exactly per contact regime (no integrator): teeth
 //!   blocked, aligned, then bouncing between the flanks under small torques until they rest
 //!   on one; and a loaded
-//!   clutch pressed on one flank (numerics.md D3) settling into steady contact;
+//!   clutch pressed on one flank (docs/design/numerics.md D3) settling into steady contact;
 //! - the same with the conserving-port linkage (integrated by DP5 while the teeth are
 //!   latched): pushed with F_S = 100 N onto the teeth on their tips, held at the blocking stop
 //!   until they align, then the impacts; and the loaded clutch (starting on the flank it is

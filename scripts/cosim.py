@@ -142,7 +142,7 @@ def closed_form(k=K):
     Rigid drive line, J_eq = J_F + J_R + J_H: with N constant the kinetic torque
     tau_K = mu_K N r_eff is constant while slipping, so the slip falls linearly and
     t_lock = J_B J_eq dw0 / ((J_B + J_eq) tau_K); no external torque acts, so momentum gives the
-    final speed and the total loss is 0.5 J_B J_eq / (J_B + J_eq) dw0^2 (cone.md 2, 3). The
+    final speed and the total loss is 0.5 J_B J_eq / (J_B + J_eq) dw0^2 (docs/design/cone.md 2, 3). The
     master applies equal and opposite torques, so momentum holds in the coupled run too. The
     shaft carries tau_s = tau_K J_D / (J_F + J_D) (J_D = J_R + J_H) while the Cone slips and
     twists by tau_s / K, which puts F ahead of its rigid motion by J_D / (J_F + J_D) of that

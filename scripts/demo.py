@@ -186,7 +186,7 @@ class Variables:
         an Integer state the meaning of its values in the scenario's model."""
         text = self.by_name[name].description or ""
         if self.by_name[name].type == "Integer":
-            # Dog's mode: "Model-specific state (dog.md): TwoMode 0 disengaged, 1 engaged; ...",
+            # Dog's mode: "Model-specific state (docs/design/dog.md): TwoMode 0 disengaged, 1 engaged; ...",
             # one clause per torque transmission model; Cone's mode lists its values directly.
             model = ""
             if "torque_transmission_model" in self.by_name:

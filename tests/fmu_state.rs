@@ -1,8 +1,8 @@
-//! FMU state (numerics.md P1, fmi.md "FMU state") at the level of the generic instance, for
-//! every model configuration of both FMUs: a state taken at 0.3 s and restored reproduces the
-//! run to 0.6 s bit for bit, in the same instance and, serialized, in a new one; damaged and
-//! foreign serialized states are rejected with a message. `tests/api.rs` covers the C
-//! functions (handles, NULL arguments), `tests/python/test_fmu_state.py` a state carried from
+//! FMU state (docs/design/numerics.md P1, docs/design/fmi.md "FMU state") at the level of the
+//! generic instance, for every model configuration of both FMUs: a state taken at 0.3 s and
+//! restored reproduces the run to 0.6 s bit for bit, in the same instance and, serialized, in a new
+//! one; damaged and foreign serialized states are rejected with a message. `tests/api.rs` covers
+//! the C functions (handles, NULL arguments), `tests/python/test_fmu_state.py` a state carried from
 //! one process to another.
 
 #[path = "support/forged.rs"]

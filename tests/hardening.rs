@@ -1705,7 +1705,7 @@ fn run_extreme(m: &ModelInfo, case: &Extreme, name: &str) -> Fate {
         refused(inst, before, case.setter(), status, case)
     };
     // Before initialization every parameter and input takes any value: invalid ones are
-    // refused by fmi2ExitInitializationMode (interface.md).
+    // refused by fmi2ExitInitializationMode (docs/design/interface.md).
     assert!(
         case.after_init || !set(&inst),
         "{name}: {} refused {} = {:?} before initialization",

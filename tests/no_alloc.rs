@@ -1,5 +1,5 @@
-//! `fmi2DoStep` does not allocate (numerics.md): a counting global allocator watches the
-//! instance's step path (input checks, mode decision, integration with events, outputs).
+//! `fmi2DoStep` does not allocate (docs/design/numerics.md): a counting global allocator watches
+//! the instance's step path (input checks, mode decision, integration with events, outputs).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

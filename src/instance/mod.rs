@@ -30,7 +30,7 @@ pub struct Experiment {
     pub tolerance: f64,
 }
 
-/// Relative tolerance when the importer gives none (numerics.md).
+/// Relative tolerance when the importer gives none (docs/design/numerics.md).
 pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 /// The range a requested tolerance is clamped to: below 1e-12 round-off dominates, above 1e-2
 /// event location and energy bookkeeping become meaningless.
@@ -78,7 +78,7 @@ impl Default for Experiment {
     }
 }
 
-/// Relative time comparison used for communication points (numerics.md: about
+/// Relative time comparison used for communication points (docs/design/numerics.md: about
 /// `1e-12 max(1, |t|)`, never an absolute tolerance).
 pub fn same_time(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0)

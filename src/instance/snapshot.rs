@@ -19,7 +19,7 @@
 //! of the functions allowed there uses it (fmi2Reset discards it).
 //!
 //! The serialized form is position independent and checked as a whole before any of it is
-//! used (`fmi.md`):
+//! used (`docs/design/fmi.md`):
 //!
 //! ```text
 //! magic "CLUTCHST" | format version u32 | GUID length u16 | GUID | payload length u64 |

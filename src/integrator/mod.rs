@@ -7,14 +7,13 @@
 //! exactly on its end time.
 //!
 //! # Why our own integrator and not a crate
-//! Measured before the project started (`numerics.md`): the general ODE crates did not fit.
-//! `differential-equations`' DOPRI5 costs 3-4x a focused one through per-call setup and heap
-//! vectors, and its implicit methods aborted on impact transients; `diffsol` allocates and
-//! pulls in nalgebra and faer; `ode_solvers` has no root finding; `russell_ode` needs a system
-//! BLAS. Inside `fmi2DoStep` we need an integrator that allocates nothing, locates events on
-//! its dense output, restarts cheaply after an event, and whose whole state is plain data so
-//! that an FMU state is a copy. [`dopri5::Dopri5`] with [`advance`] is that, in a few hundred
-//! lines.
+//! Measured before the project started (`docs/design/numerics.md`): the general ODE crates did not
+//! fit. `differential-equations`' DOPRI5 costs 3-4x a focused one through per-call setup and heap
+//! vectors, and its implicit methods aborted on impact transients; `diffsol` allocates and pulls in
+//! nalgebra and faer; `ode_solvers` has no root finding; `russell_ode` needs a system BLAS. Inside
+//! `fmi2DoStep` we need an integrator that allocates nothing, locates events on its dense output,
+//! restarts cheaply after an event, and whose whole state is plain data so that an FMU state is a
+//! copy. [`dopri5::Dopri5`] with [`advance`] is that, in a few hundred lines.
 
 use crate::variables::Num;
 

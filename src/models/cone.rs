@@ -1,9 +1,10 @@
 //! Cone.fmu: the Cone Clutch (Engee `Engee1DMechanical.Clutches.Cone`) between two rigid
-//! shafts, drive shaft B and driven shaft F (`cone.md`).
+//! shafts, drive shaft B and driven shaft F (`docs/design/cone.md`).
 //!
 //! Every configuration of the block: normal force from a physical signal or from the
-//! conserving-port shift linkage (cone.md section 7); friction coefficients fixed, or from
-//! tables over slip speed, temperature or both (section 4), with the thermal mass of section 6.
+//! conserving-port shift linkage (docs/design/cone.md section 7); friction coefficients fixed, or
+//! from tables over slip speed, temperature or both (section 4), with the thermal mass of section
+//! 6.
 //!
 //! Data flows one way: the inputs of a step and the discrete state (`Mode`) give the
 //! right-hand side through `Clutch::quantities`; mode decisions happen only in the event
@@ -36,7 +37,7 @@ const fn default_matrix() -> [[f64; 10]; 10] {
 }
 
 model_variables! {
-    /// Every variable of Cone.fmu (`interface.md`), in value-reference order.
+    /// Every variable of Cone.fmu (`docs/design/interface.md`), in value-reference order.
     pub struct ConeVariables {
         /// External torque on the drive shaft B
         tau_B: f64 = 0.0, Meta::input(&TORQUE);
@@ -183,7 +184,7 @@ const NX: usize = 6;
 // The shift linkage position is no integrator state: it follows its exact trajectory
 // (`Clutch::linkage_path`, physics::linkage).
 
-/// Friction coefficients by friction model (cone.md section 4), tables validated.
+/// Friction coefficients by friction model (docs/design/cone.md section 4), tables validated.
 // The 2-D table makes one variant large (about 2 kB); boxing it would put the model state on
 // the heap, and that state must stay plain data (copied for FMU states, no allocation).
 #[allow(clippy::large_enum_variant)]
@@ -196,7 +197,7 @@ enum Coefficients {
 }
 
 impl Coefficients {
-    /// Checks the rules of cone.md section 4 for the parameters `model` uses.
+    /// Checks the rules of docs/design/cone.md section 4 for the parameters `model` uses.
     fn new(model: FrictionModel, v: &ConeVariables) -> Result<Coefficients, String> {
         if model == FrictionModel::Fixed {
             let mu_k = positive("mu_kinetic", v.mu_kinetic)?;
@@ -318,13 +319,13 @@ impl Coefficients {
         }
     }
 
-    /// `(mu_K, mu_S)` at temperature `temp` and slip speed `speed` with the table regions of
-    /// `mode` frozen, so that the coefficients are smooth within a mode. **\[decision\]**
-    /// (cone.md section 4) a coefficient interpolated or extrapolated below 0 counts as 0.
-    /// **\[decision\]** The kinetic coefficient never exceeds the static one: the validation
+    /// `(mu_K, mu_S)` at temperature `temp` and slip speed `speed` with the table regions of `mode`
+    /// frozen, so that the coefficients are smooth within a mode. **\[decision\]**
+    /// (docs/design/cone.md section 4) a coefficient interpolated or extrapolated below 0 counts as
+    /// 0. **\[decision\]** The kinetic coefficient never exceeds the static one: the validation
     /// checks this at the table nodes only, and where interpolation or extrapolation would give
-    /// `mu_K > mu_S`, friction at zero slip would be inconsistent in both slip directions
-    /// (a slip reaching zero could neither lock nor reverse), so `mu_K` is limited to `mu_S`.
+    /// `mu_K > mu_S`, friction at zero slip would be inconsistent in both slip directions (a slip
+    /// reaching zero could neither lock nor reverse), so `mu_K` is limited to `mu_S`.
     fn at(&self, mode: &Mode, temp: f64, speed: f64) -> (f64, f64) {
         let (mu_k, mu_s) = match self {
             Coefficients::Fixed { mu_k, mu_s } => (*mu_k, *mu_s),
@@ -342,7 +343,7 @@ impl Coefficients {
     }
 }
 
-/// The conserving-port shift linkage (cone.md section 7) in engaging coordinates.
+/// The conserving-port shift linkage (docs/design/cone.md section 7) in engaging coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct ShiftLinkage {
     /// `+1` (Positive) or `-1` (Negative): `x_e = dir * x`.
@@ -412,7 +413,7 @@ struct Params {
     initial_state: InitialState,
 }
 
-/// Effective friction radius of the cone including its wedge factor (cone.md section 2,
+/// Effective friction radius of the cone including its wedge factor (docs/design/cone.md section 2,
 /// after MapleSim's Cone Clutch): `(d_o^3 - d_i^3) / (3 sin(alpha) (d_o^2 - d_i^2))`.
 fn effective_radius(d_o: f64, d_i: f64, alpha: f64) -> f64 {
     (d_o.powi(3) - d_i.powi(3)) / (3.0 * libm::sin(alpha) * (d_o * d_o - d_i * d_i))
@@ -420,7 +421,8 @@ fn effective_radius(d_o: f64, d_i: f64, alpha: f64) -> f64 {
 
 impl Params {
     /// Checks every parameter this configuration uses; messages name parameter, value, rule.
-    /// Parameters the configuration does not use are ignored (interface.md, "Both FMUs").
+    /// Parameters the configuration does not use are ignored (docs/design/interface.md, "Both
+    /// FMUs").
     fn new(v: &ConeVariables) -> Result<Params, String> {
         let linkage_model = ShiftLinkageModel::parse(v.shift_linkage_model)?;
         let model = FrictionModel::parse(v.friction_model)?;
@@ -505,7 +507,7 @@ struct Mode {
     clutch: ClutchMode,
     /// Which linkage stop is in contact (ConservingPort).
     stop: linkage::Touching,
-    /// The normal force has reached `F_threshold`, so it acts (cone.md section 2).
+    /// The normal force has reached `F_threshold`, so it acts (docs/design/cone.md section 2).
     pressed: bool,
     /// The slip is within the velocity tolerance, `|w| <= w_tol` (the lock band).
     in_band: bool,
@@ -539,7 +541,8 @@ struct Quantities {
     f_n: f64,
     tau_k: f64,
     tau_s: f64,
-    /// The clutch transmits friction torque: `F_N > 0` and `tau_K > 0` (cone.md section 2).
+    /// The clutch transmits friction torque: `F_N > 0` and `tau_K > 0` (docs/design/cone.md section
+    /// 2).
     engaged: bool,
     /// Torque on F.
     tau: f64,
@@ -559,7 +562,8 @@ impl Clutch {
                 (x_e, f_e, n_in)
             }
         };
-        // cone.md section 2: below F_threshold no force acts; the threshold is not subtracted.
+        // docs/design/cone.md section 2: below F_threshold no force acts; the threshold is not
+        // subtracted.
         let f_n = if self.mode.pressed { n_in } else { 0.0 };
         let s = self.mode.clutch.sign();
         let (mu_k, mu_s) = p.coefficients.at(&self.mode, x[TEMP], s * w);
@@ -588,7 +592,8 @@ impl Clutch {
 }
 
 impl Rhs<NX> for Clutch {
-    /// cone.md sections 1, 6 and 7 with the friction sign and table regions of the mode.
+    /// docs/design/cone.md sections 1, 6 and 7 with the friction sign and table regions of the
+    /// mode.
     fn derivatives(&self, t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
         // Locked: the shafts move as one and nothing is dissipated, whatever the friction
         // coefficients are, so the friction quantities are not needed.
@@ -716,7 +721,7 @@ impl FrictionClutch<NX> for Clutch {
         self.contact_of(&self.quantities(t, x))
     }
     /// Enters friction mode `to`, merging the speeds when it is Locked (the merge loss goes to
-    /// `E_loss`, cone.md section 3, and heats the thermal mass).
+    /// `E_loss`, docs/design/cone.md section 3, and heats the thermal mass).
     fn switch(&mut self, to: Option<ClutchMode>, x: &mut [f64; NX]) -> Option<Transition> {
         let to = to?;
         let from = self.mode.clutch;
@@ -1023,10 +1028,10 @@ mod tests {
 
     #[test]
     fn effective_radius_of_the_default_geometry() {
-        // cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m.
+        // docs/design/cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m.
         let r = effective_radius(0.15, 0.10, 12.0 * RAD_PER_DEG);
         assert!((r - 0.30462).abs() < 5e-6, "{r}");
-        // numerics.md: alpha = 90 deg, d_i = 0, d_o = 3 m give exactly 1 m.
+        // docs/design/numerics.md: alpha = 90 deg, d_i = 0, d_o = 3 m give exactly 1 m.
         assert!((effective_radius(3.0, 0.0, 90.0 * RAD_PER_DEG) - 1.0).abs() < 1e-15);
     }
 }

@@ -1,5 +1,6 @@
-//! What both clutch models share at the interface: the enumeration types of `interface.md`
-//! and the parameter checks whose messages name the parameter, its value and the rule.
+//! What both clutch models share at the interface: the enumeration types of
+//! `docs/design/interface.md` and the parameter checks whose messages name the parameter, its value
+//! and the rule.
 
 use crate::integrator::Hybrid;
 use crate::physics::table::{Extrapolation, Interpolation};

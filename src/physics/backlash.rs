@@ -1,5 +1,5 @@
-//! Teeth with backlash: the unilateral spring-damper contact law of dog.md section 4 (after
-//! Modelica's `ElastoBacklash`) and its exact solution between regime changes.
+//! Teeth with backlash: the unilateral spring-damper contact law of docs/design/dog.md section 4
+//! (after Modelica's `ElastoBacklash`) and its exact solution between regime changes.
 //!
 //! The relative angle `theta` (within the latched tooth gap) and relative speed `w` obey
 //! `J_eff dw/dt = J_eff a - t`, where `J_eff = J_R J_H / (J_R + J_H)`, `a` is the relative
@@ -18,9 +18,9 @@
 //! and separated `t = 0`. In each regime the motion is a linear second-order ODE with constant
 //! forcing, solved exactly ([`Motion`]); the regime boundaries are event indicators.
 //!
-//! Why exact: in contact the law is stiff (`k = 1e7` N.m/rad on 0.01 kg.m2 each side is about
-//! 7 kHz), which holds an explicit integrator to about 6.8e-5 s steps; numerics.md measured the
-//! exact piecewise solution at 0.03-0.13 us per doStep against 3-5 us for explicit RK.
+//! Why exact: in contact the law is stiff (`k = 1e7` N.m/rad on 0.01 kg.m2 each side is about 7
+//! kHz), which holds an explicit integrator to about 6.8e-5 s steps; docs/design/numerics.md
+//! measured the exact piecewise solution at 0.03-0.13 us per doStep against 3-5 us for explicit RK.
 
 use crate::integrator::Indicators;
 use crate::integrator::events::{first_crossing, time_tolerance};
@@ -516,8 +516,8 @@ impl Motion {
 mod tests {
     use super::*;
 
-    /// numerics.md D1/D2: J_R = J_H = 0.01 (J_eff = 0.005), k = 1e7, closing at 10 rad/s on
-    /// the positive flank, no external torques.
+    /// docs/design/numerics.md D1/D2: J_R = J_H = 0.01 (J_eff = 0.005), k = 1e7, closing at 10
+    /// rad/s on the positive flank, no external torques.
     fn impact(c: f64) -> (Backlash, Relative) {
         let law = Backlash {
             k: 1e7,
@@ -576,13 +576,13 @@ mod tests {
     fn d1_damped_tooth_impact() {
         let (law, s0) = impact(100.0);
         let (duration, w_out, max_eps) = follow(&law, s0);
-        // numerics.md D1 (values printed with 9-10 digits).
+        // docs/design/numerics.md D1 (values printed with 9-10 digits).
         assert!((duration - 7.198710668e-5).abs() < 1e-13, "{duration}");
         assert!((-w_out / 10.0 - 0.588190793).abs() < 1e-9, "{w_out}");
         // The deepest penetration: 1.7907671775e-4 rad, which scipy's DOP853 at rtol 1e-13
-        // reproduces to 1e-16 (solve_ivp of the same law, event at w = 0). numerics.md prints
-        // 1.790767139e-4, 3.9e-12 rad (2e-8 relative) lower, presumably from a coarser solve:
-        // checked against it to 1e-11.
+        // reproduces to 1e-16 (solve_ivp of the same law, event at w = 0). docs/design/numerics.md
+        // prints 1.790767139e-4, 3.9e-12 rad (2e-8 relative) lower, presumably from a coarser
+        // solve: checked against it to 1e-11.
         assert!((max_eps - 1.790_767_177_5e-4).abs() < 1e-14, "{max_eps}");
         assert!((max_eps - 1.790767139e-4).abs() < 1e-11, "{max_eps}");
     }

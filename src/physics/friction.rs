@@ -1,8 +1,8 @@
-//! The Fundamental Friction Clutch state machine (cone.md section 3): modes Slipping-,
+//! The Fundamental Friction Clutch state machine (docs/design/cone.md section 3): modes Slipping-,
 //! Locked, Slipping+ and the decision between them at an instant.
 //!
-//! The mode is a discrete state: within a mode the friction sign is fixed and the right-hand
-//! side is smooth (numerics.md, "What works"). Simscape's virtual "Wait" state is the event
+//! The mode is a discrete state: within a mode the friction sign is fixed and the right-hand side
+//! is smooth (docs/design/numerics.md, "What works"). Simscape's virtual "Wait" state is the event
 //! iteration that calls [`next_mode`] until the mode holds.
 
 use crate::integrator::Transition;
@@ -82,7 +82,7 @@ pub struct Contact {
 /// - Slipping within `|w| <= w_tol` of zero locks under the same torque test when the slip is
 ///   not heading for zero in its mode (it would never cross). A slip heading for zero is left
 ///   to its located crossing. **\[decision\]** This keeps the lock time independent of where
-///   the communication points fall (numerics.md), at the price of locking up to
+///   the communication points fall (docs/design/numerics.md), at the price of locking up to
 ///   `w_tol / |w'|` later than at the first moment `|w| <= w_tol`.
 pub fn next_mode(mode: ClutchMode, c: &Contact, w_tol: f64) -> Option<ClutchMode> {
     let holds = c.engaged && c.tau_req.abs() <= c.tau_s;
@@ -318,7 +318,8 @@ mod tests {
 
     #[test]
     fn passing_zero_without_lock_reverses_without_dwell() {
-        // numerics.md F5: tau_req = -40 beyond tau_S = 6: Slipping- continues into Slipping+.
+        // docs/design/numerics.md F5: tau_req = -40 beyond tau_S = 6: Slipping- continues into
+        // Slipping+.
         assert_eq!(
             next_mode(SlipNegative, &contact(1e-15, 6.0, -40.0), 1e-3),
             Some(SlipPositive)

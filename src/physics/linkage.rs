@@ -1,6 +1,6 @@
 //! A massless shift linkage with viscous friction, driven by a force and stopped by one-sided
-//! spring-damper stops (cone.md section 7; the Dog Clutch's linkage of dog.md section 6 has the
-//! same form with more stops).
+//! spring-damper stops (docs/design/cone.md section 7; the Dog Clutch's linkage of
+//! docs/design/dog.md section 6 has the same form with more stops).
 //!
 //! Coordinates are along the engaging direction: `x_e = dir * x`, `v_e = dir * dx/dt`, and the
 //! actuator force `f = dir * F_S`. The linkage has no mass, so its speed follows from the force
@@ -21,12 +21,12 @@
 //! defaults and 9.1e4 1/s with `k = 1e8` N/m, which would hold an explicit integrator to steps
 //! of about `3 / lambda`), and its position has no truncation error.
 //!
-//! A [`Friction`] on the linkage (the Dog's tooth-tooth friction, dog.md section 6) adds the
-//! smooth Coulomb force `F tanh(v_e / v_threshold)` to the balance. The balance stays monotone
-//! in `v_e`, so the speed is still unique ([`Linkage::velocity_with`], solved by safeguarded
-//! Newton), and the stop carries force exactly while `pen >= 0` and `F = k pen + s c v_e > 0`
-//! (this force grows with the penetration). There is no closed-form trajectory then: a model
-//! integrates `dx_e/dt = v_e`.
+//! A [`Friction`] on the linkage (the Dog's tooth-tooth friction, docs/design/dog.md section 6)
+//! adds the smooth Coulomb force `F tanh(v_e / v_threshold)` to the balance. The balance stays
+//! monotone in `v_e`, so the speed is still unique ([`Linkage::velocity_with`], solved by
+//! safeguarded Newton), and the stop carries force exactly while `pen >= 0` and `F = k pen + s c
+//! v_e > 0` (this force grows with the penetration). There is no closed-form trajectory then: a
+//! model integrates `dx_e/dt = v_e`.
 
 /// Stops a linkage can have (the Dog's layout: back stop, blocking stop, end stop).
 pub const MAX_STOPS: usize = 3;

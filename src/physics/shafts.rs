@@ -3,7 +3,7 @@
 //!
 //! Base shaft (Cone: B, Dog: R) and follower shaft (Cone: F, Dog: H), with
 //! `J_base w_base' = tau_base - tau` and `J_follower w_follower' = tau_follower + tau`, where
-//! `tau` is the clutch torque on the follower (`interface.md`, sign conventions).
+//! `tau` is the clutch torque on the follower (`docs/design/interface.md`, sign conventions).
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shafts {
@@ -13,7 +13,7 @@ pub struct Shafts {
 
 impl Shafts {
     /// Clutch torque on the follower that keeps the slip acceleration zero:
-    /// `tau_req = (J_f tau_b - J_b tau_f) / (J_b + J_f)` (cone.md section 3).
+    /// `tau_req = (J_f tau_b - J_b tau_f) / (J_b + J_f)` (docs/design/cone.md section 3).
     pub fn required_torque(&self, tau_base: f64, tau_follower: f64) -> f64 {
         (self.j_follower * tau_base - self.j_base * tau_follower) / (self.j_base + self.j_follower)
     }
@@ -80,7 +80,10 @@ mod tests {
     fn required_torque_gives_equal_accelerations() {
         let (tb, tf) = (5.0, -2.0);
         let tau = S.required_torque(tb, tf);
-        assert!((tau - 4.4).abs() < 1e-12, "numerics.md F1: tau = 4.4 N.m");
+        assert!(
+            (tau - 4.4).abs() < 1e-12,
+            "docs/design/numerics.md F1: tau = 4.4 N.m"
+        );
         let ab = (tb - tau) / S.j_base;
         let af = (tf + tau) / S.j_follower;
         assert!((ab - af).abs() < 1e-12);

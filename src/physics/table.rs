@@ -1,5 +1,5 @@
-//! Friction coefficient tables shared by the Cone and Dog clutch models (cone.md section 5):
-//! 1-D tables `y(x)` and 2-D tables `z(r, c)` with breakpoints given as parameters.
+//! Friction coefficient tables shared by the Cone and Dog clutch models (docs/design/cone.md
+//! section 5): 1-D tables `y(x)` and 2-D tables `z(r, c)` with breakpoints given as parameters.
 //!
 //! The spec's rules, as implemented here:
 //!
@@ -29,8 +29,8 @@ use crate::variables::Num;
 /// Largest number of breakpoints on an axis (the fixed size of the stored arrays).
 pub const CAPACITY: usize = 10;
 
-/// Points the makima slope helper accepts: the capacity, and the 11 points of numerics.md's
-/// test case T1, which checks the helper directly.
+/// Points the makima slope helper accepts: the capacity, and the 11 points of
+/// docs/design/numerics.md's test case T1, which checks the helper directly.
 const MAX_POINTS: usize = 11;
 
 /// Interpolation between breakpoints (the `interpolation_method` parameter).
@@ -559,7 +559,7 @@ impl Table2 {
     /// `(seg_c, c)` (with the column axis's extrapolation), giving one value `r_i` per row, then
     /// the 1-D interpolant through `(rows.x[i], r_i)` at `(seg_r, r)`. For Linear this is the
     /// bilinear patch of the cell (continued linearly, or with the clamped argument, outside).
-    /// For Smooth it is the spec's makima along the columns, then makima along the rows, whose
+    /// For Smooth it is MATLAB's makima along the columns, then makima along the rows, whose
     /// node slopes depend on the `r_i` and are computed here in a stack array.
     pub fn eval(&self, seg_r: usize, r: f64, seg_c: usize, c: f64) -> f64 {
         let (nr, nc) = (self.rows.n, self.cols.n);
@@ -649,7 +649,7 @@ mod tests {
 
     #[test]
     fn t1_makima_node_slopes() {
-        // numerics.md T1 (11 points, more than CAPACITY: the private helper on slices).
+        // docs/design/numerics.md T1 (11 points, more than CAPACITY: the private helper on slices).
         let want = [
             0.0,
             0.0,
@@ -701,8 +701,8 @@ mod tests {
             (11.0, 1.2),
         ];
         for (a, want) in cases {
-            // numerics.md's tolerance; a cubic piece is ~20 operations on O(1) numbers (a few
-            // 1e-16) and the references have 15 significant digits.
+            // docs/design/numerics.md's tolerance; a cubic piece is ~20 operations on O(1) numbers
+            // (a few 1e-16) and the references have 15 significant digits.
             close(eval(a), want, 1e-13, &format!("T1 y({a})"));
         }
     }

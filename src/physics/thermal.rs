@@ -1,5 +1,5 @@
-//! The clutch's lumped thermal mass (cone.md section 6): `C dT/dt = P_loss + Q_H`, with the
-//! dissipated power `P_loss` heating it and `Q_H` the heat flow into it through port H.
+//! The clutch's lumped thermal mass (docs/design/cone.md section 6): `C dT/dt = P_loss + Q_H`, with
+//! the dissipated power `P_loss` heating it and `Q_H` the heat flow into it through port H.
 
 /// A lumped heat capacity `C > 0` (J/K).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,5 +1,5 @@
-//! The foundation: F1, F2, F4, F5, F6 of numerics.md with Fixed friction and a physical-signal
-//! normal force.
+//! The foundation: F1, F2, F4, F5, F6 of docs/design/numerics.md with Fixed friction and a
+//! physical-signal normal force.
 
 use super::*;
 

@@ -1,6 +1,6 @@
-//! The conserving-port shift linkage (cone.md section 7) against its closed form: free travel
-//! at `F_S / b`, contact with the cup after the clearance, and the exponential approach of the
-//! normal force to `F_S`.
+//! The conserving-port shift linkage (docs/design/cone.md section 7) against its closed form: free
+//! travel at `F_S / b`, contact with the cup after the clearance, and the exponential approach of
+//! the normal force to `F_S`.
 
 use super::*;
 

@@ -1,6 +1,6 @@
 //! The Cone Clutch model at the Rust level, driven directly as the FMU drives it, at several
-//! communication step sizes: the acceptance cases of numerics.md and the closed forms of each
-//! configuration. `tests/python/` runs the same kinds of cases through the packed FMU.
+//! communication step sizes: the acceptance cases of docs/design/numerics.md and the closed forms
+//! of each configuration. `tests/python/` runs the same kinds of cases through the packed FMU.
 //!
 //! One module per configuration kind; this file holds the run harness they share.
 
@@ -28,7 +28,7 @@ fn unit_radius(v: &mut ConeVariables) {
     v.d_o = 3.0;
 }
 
-/// F1 parameters (numerics.md).
+/// F1 parameters (docs/design/numerics.md).
 fn f1() -> ConeVariables {
     let mut v = ConeVariables::default();
     unit_radius(&mut v);
@@ -44,7 +44,7 @@ fn f1() -> ConeVariables {
     v
 }
 
-/// F5 parameters (numerics.md): F1's inertias and geometry, reversal without dwell.
+/// F5 parameters (docs/design/numerics.md): F1's inertias and geometry, reversal without dwell.
 fn f5() -> ConeVariables {
     let mut v = f1();
     v.w_B_start = 10.0;
@@ -122,7 +122,7 @@ fn rejection(v: &ConeVariables) -> String {
     }
 }
 
-/// Enumeration values of interface.md (item 1 first).
+/// Enumeration values of docs/design/interface.md (item 1 first).
 mod item {
     pub const VELOCITY: i32 = 2;
     pub const TEMPERATURE: i32 = 3;

@@ -1,5 +1,5 @@
-//! Friction coefficients from tables (cone.md sections 4 and 5): the VelocityDependent closed
-//! form, breakpoints as located events, extrapolation Error.
+//! Friction coefficients from tables (docs/design/cone.md sections 4 and 5): the VelocityDependent
+//! closed form, breakpoints as located events, extrapolation Error.
 
 use super::*;
 

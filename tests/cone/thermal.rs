@@ -1,10 +1,11 @@
-//! The thermal friction models (cone.md sections 4 and 6): F3 of numerics.md, the adiabatic
-//! temperature rise, heat flow through port H, and the energy balance.
+//! The thermal friction models (docs/design/cone.md sections 4 and 6): F3 of
+//! docs/design/numerics.md, the adiabatic temperature rise, heat flow through port H, and the
+//! energy balance.
 
 use super::*;
 
-/// F3 (numerics.md): TemperatureDependent, locked at the start, heated by Q_H until the static
-/// limit falls to the required torque.
+/// F3 (docs/design/numerics.md): TemperatureDependent, locked at the start, heated by Q_H until the
+/// static limit falls to the required torque.
 fn f3() -> ConeVariables {
     let mut v = ConeVariables::default();
     unit_radius(&mut v);
@@ -111,7 +112,8 @@ fn non_thermal_models_keep_the_start_temperature() {
 
 #[test]
 fn energy_balance_closes_in_every_friction_model() {
-    // cone.md section 8 for each model, with torques that make it slip, lock and unlock.
+    // docs/design/cone.md section 8 for each model, with torques that make it slip, lock and
+    // unlock.
     for model in [
         1,
         item::VELOCITY,

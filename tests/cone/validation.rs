@@ -1,5 +1,5 @@
-//! Every parameter rule of cone.md sections 2-7 and interface.md, each in its own test, with
-//! the exact message: it names the parameter, its value and the rule.
+//! Every parameter rule of docs/design/cone.md sections 2-7 and docs/design/interface.md, each in
+//! its own test, with the exact message: it names the parameter, its value and the rule.
 
 use super::*;
 
@@ -244,7 +244,7 @@ fn start_behind_the_back_stop() {
 
 #[test]
 fn parameters_of_other_configurations_are_ignored() {
-    // interface.md: parameters the configuration does not use are accepted and ignored.
+    // docs/design/interface.md: parameters the configuration does not use are accepted and ignored.
     let mut v = ConeVariables::default();
     v.w_vector[1] = -5.0;
     v.mu_kinetic_T_vector[0] = -1.0;

@@ -1,4 +1,4 @@
-//! Friction clutch approximation (dog.md section 3): a friction clutch with `tau_S = tau_K =
+//! Friction clutch approximation (docs/design/dog.md section 3): a friction clutch with `tau_S = tau_K =
 //! f T_max`, the lever law `f` from the tooth overlap, and the thermal port.
 
 use super::*;

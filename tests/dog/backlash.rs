@@ -1,5 +1,5 @@
-//! Dynamic with backlash through the model (dog.md section 4): engagement waits for tooth
-//! alignment, the impact and rebound follow the contact law's closed forms, a loaded clutch
+//! Dynamic with backlash through the model (docs/design/dog.md section 4): engagement waits for
+//! tooth alignment, the impact and rebound follow the contact law's closed forms, a loaded clutch
 //! settles at the static deflection, and the results do not depend on the step size.
 
 use super::*;
@@ -22,7 +22,7 @@ fn blocked() -> DogVariables {
 const T_ALIGN: f64 = 35.0 * RAD_PER_DEG / 10.0;
 /// Then 10 deg of free play to the positive flank.
 const T_IMPACT: f64 = T_ALIGN + 10.0 * RAD_PER_DEG / 10.0;
-/// numerics.md D1: contact duration and rebound ratio for these inertias, k and C.
+/// docs/design/numerics.md D1: contact duration and rebound ratio for these inertias, k and C.
 const CONTACT: f64 = 7.198_710_668e-5;
 const REBOUND: f64 = 0.588_190_793;
 

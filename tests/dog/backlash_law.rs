@@ -1,4 +1,5 @@
-//! The tooth contact law alone (`physics::backlash`, dog.md section 4): numerics.md D1 and D4.
+//! The tooth contact law alone (`physics::backlash`, docs/design/dog.md section 4):
+//! docs/design/numerics.md D1 and D4.
 
 use clutch_fmu::physics::backlash::{Backlash, Regime, Relative};
 
@@ -41,7 +42,7 @@ fn d4_matches_the_modelica_reference() {
         t = t_ref;
         worst = worst.max((s.theta - theta_ref).abs());
     }
-    // numerics.md: within 2e-3 rad of the Dymola/DASSL result at tolerance 1e-6.
+    // docs/design/numerics.md: within 2e-3 rad of the Dymola/DASSL result at tolerance 1e-6.
     assert!(worst < 2e-3, "largest difference {worst} rad");
     // The first loss of contact, 0.023659216 s, falls in the reference interval where our
     // regime left contact.
@@ -74,7 +75,8 @@ fn d4_first_loss_of_contact_is_located() {
         law.advance(&mut r, &mut x, 0.0, mid, ()).unwrap();
         if r.in_contact() { lo = mid } else { hi = mid }
     }
-    // numerics.md D4 prints 0.023659216 s; the reference was computed at tolerance 1e-6.
+    // docs/design/numerics.md D4 prints 0.023659216 s; the reference was computed at tolerance
+    // 1e-6.
     assert!((hi - 0.023_659_216).abs() < 1e-6, "{hi}");
     law.advance(&mut regime, &mut s, 0.0, hi + 1e-9, ())
         .unwrap();

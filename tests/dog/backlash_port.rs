@@ -1,7 +1,7 @@
-//! Dynamic with backlash driven through the conserving port (dog.md sections 4 and 6): the
-//! linkage is held at the blocking stop until the teeth align and the speeds are within
-//! `delta_w_threshold`, engages at the located instant, and pulling the teeth out under load
-//! takes a larger force because of the tooth-tooth friction on the linkage.
+//! Dynamic with backlash driven through the conserving port (docs/design/dog.md sections 4 and 6):
+//! the linkage is held at the blocking stop until the teeth align and the speeds are within
+//! `delta_w_threshold`, engages at the located instant, and pulling the teeth out under load takes
+//! a larger force because of the tooth-tooth friction on the linkage.
 
 use super::*;
 
@@ -192,7 +192,7 @@ fn the_blocking_stop_holds_until_the_speeds_are_within_delta_w_threshold() {
 }
 
 /// The linkage speed of the balance `b v + F_t tanh(v / v_th) = f`, by bisection: an
-/// independent solution of dog.md section 6's free linkage.
+/// independent solution of docs/design/dog.md section 6's free linkage.
 fn linkage_speed(f: f64, f_t: f64) -> f64 {
     let (mut lo, mut hi) = (-1e3, 1e3);
     for _ in 0..200 {

@@ -34,9 +34,9 @@ fn run(v: DogVariables, h: f64, t_end: f64) -> Run<DogVariables> {
     run_with(v, &uniform(h, t_end), |_, _| {})
 }
 
-/// Momentum and energy balances of a run (cone.md section 8 carried over). The energy balance
-/// is skipped where the backlash model's teeth are in contact (mode 3): their spring then holds
-/// `k eps^2 / 2`, which the outputs do not show.
+/// Momentum and energy balances of a run (docs/design/cone.md section 8 carried over). The energy
+/// balance is skipped where the backlash model's teeth are in contact (mode 3): their spring then
+/// holds `k eps^2 / 2`, which the outputs do not show.
 fn check_balances(v: &DogVariables, r: &Run<DogVariables>) {
     support::check_balances(r, (v.J_R, v.J_H), |s| support::Shafts {
         w: (s.w_R, s.w_H),
@@ -55,7 +55,7 @@ fn rejection(v: &DogVariables) -> String {
     }
 }
 
-/// Enumeration values of interface.md (item 1 first).
+/// Enumeration values of docs/design/interface.md (item 1 first).
 mod item {
     pub const FRICTION_APPROXIMATION: i32 = 2;
     pub const BACKLASH: i32 = 3;

@@ -1,5 +1,5 @@
-//! Dynamic modal (dog.md section 5): with a speed difference above the threshold the linkage
-//! is blocked and held; it engages once the speeds are close; it disengages only below the
+//! Dynamic modal (docs/design/dog.md section 5): with a speed difference above the threshold the
+//! linkage is blocked and held; it engages once the speeds are close; it disengages only below the
 //! overlap band.
 
 use super::*;

@@ -1,5 +1,5 @@
-//! TwoMode (dog.md section 2): a command waits for the speeds to match, engages at the located
-//! instant with a momentum-conserving merge, and disengages when withdrawn.
+//! TwoMode (docs/design/dog.md section 2): a command waits for the speeds to match, engages at the
+//! located instant with a momentum-conserving merge, and disengages when withdrawn.
 
 use super::*;
 use clutch_fmu::variables::units::RAD_S_PER_RPM;

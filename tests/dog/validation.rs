@@ -1,5 +1,5 @@
-//! Parameter rules of dog.md section 1 and of the implemented models, each in its own test,
-//! with the exact message.
+//! Parameter rules of docs/design/dog.md section 1 and of the implemented models, each in its own
+//! test, with the exact message.
 
 use super::*;
 

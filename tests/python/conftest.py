@@ -1,6 +1,6 @@
 """Shared fixtures and helpers for the Python tests of the packed FMUs (run `scripts/build` first).
 
-The closed forms here are the tests' own (from shared/spec), kept apart from scripts/, whose
+The closed forms here are the tests' own (from docs/design), kept apart from scripts/, whose
 results the tests check. What is only a way of reading a result or writing a number, the
 zero crossing through two samples (scripts/crossing.py) and the unit conversions
 (scripts/units.py), the tests share with scripts/: this file puts scripts/ on sys.path for
@@ -45,7 +45,7 @@ def fmu_defaults(model):
 
 def r_eff(d_o, d_i, alpha):
     """The Cone's effective radius, wedge factor included: the kinetic torque is
-    tau_K = mu_kinetic F_N r_eff for the axial force F_N (cone.md section 2).
+    tau_K = mu_kinetic F_N r_eff for the axial force F_N (docs/design/cone.md section 2).
 
     Derived here from first principles rather than by the closed form the FMU evaluates (a
     test that re-implements the formula it checks would share its mistakes). The contact
@@ -75,7 +75,7 @@ def r_eff(d_o, d_i, alpha):
 
 def cone_lock(p, normal_force=None):
     """Closed form of a Cone engagement from its start speeds at a constant normal force, no
-    input torque (cone.md sections 2, 3).
+    input torque (docs/design/cone.md sections 2, 3).
 
     `p` holds the Cone's J_B, J_F, w_B_start, w_F_start, mu_kinetic, d_o, d_i, alpha and, unless
     `normal_force` is given, N (e.g. fmu_defaults(...), with J_F replaced for a merged inertia).

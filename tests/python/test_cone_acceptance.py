@@ -1,9 +1,9 @@
-"""Acceptance cases F1, F2, F4, F5 and F6 of shared/spec/numerics.md on the packed fmu/Cone.fmu.
+"""Acceptance cases F1, F2, F4, F5 and F6 of docs/design/numerics.md on the packed fmu/Cone.fmu.
 
 Every case is simulated with fmpy.simulate_fmu (co-simulation, output interval = communication
 step size H) at several H, including step sizes that do not divide the event times or the stop
 time (fmpy then shortens the last step to land on stop_time). Expected values are the analytic
-solutions of cone.md sections 1-3; the numbers printed in the spec table are checked as well, to
+solutions of docs/design/cone.md sections 1-3; the numbers printed in the acceptance table are checked as well, to
 the precision they are printed with.
 
 What an output row means: fmpy sets the inputs (interpolated in the input table at t_k) before
@@ -21,10 +21,10 @@ steps here: below 1e-12) and the error of the located event time (about 1e-13 s;
 acceleration jump of at most 1100 rad/s^2 that is about 1e-10 rad/s, less for angles and
 energies). 1e-9 leaves a margin of 10 or more over these and is 1000 times tighter than the
 spec's default 1e-6, so any truncation error of the integrator would show.
-Event times derived from the outputs are checked to 1e-9 s (the spec's F1 tolerance).
+Event times derived from the outputs are checked to 1e-9 s (the design's F1 tolerance).
 Spec-table values are compared with an absolute tolerance of one unit of the last printed digit.
 With c_visc > 0 the motion is exponential and the integrator's own tolerance (rtol 1e-6) applies:
-those comparisons use the spec default 1e-6 relative to the size of the quantity.
+those comparisons use the default tolerance 1e-6 relative to the size of the quantity.
 """
 
 import csv
@@ -206,7 +206,7 @@ F2_PARAMS = dict(F1_PARAMS, w_B_start=0.0, w_F_start=0.0, initial_state=LOCKED)
 def test_f2_stays_locked(cone, H):
     # tau_req = 4.4 <= tau_S = 25 at all times: no event; (J_B + J_F) w' = 3 -> w = 12 t.
     # No event and no truncation error, only round-off: 1e-12 relative to max(1, |value|)
-    # (the spec's "exactly (1e-12)"; 1e4 steps of round-off stay below 3e-13 relative).
+    # (the design's "exactly (1e-12)"; 1e4 steps of round-off stay below 3e-13 relative).
     r = cone.simulate(F2_PARAMS, cone.input_table((0.0, F1_INPUTS)), H, 1.0)
     t = r["time"]
     assert math.isclose(t[-1], 1.0, abs_tol=1e-12)
@@ -385,7 +385,7 @@ def test_viscous_drag_constant_inputs(cone, H):
 # F6 invariants
 
 def check_invariants(r, table, params, what):
-    """Momentum and energy balance (cone.md section 8) at every communication point.
+    """Momentum and energy balance (docs/design/cone.md section 8) at every communication point.
 
     Inputs are constant over each step, so integral(tau_B + tau_F) dt = sum (tau_B,k + tau_F,k) h_k
     and integral(tau_B w_B + tau_F w_F) dt = sum tau_B,k (phi_B,k+1 - phi_B,k) + tau_F,k (...)

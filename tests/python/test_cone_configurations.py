@@ -1,9 +1,9 @@
 """The configurations of fmu/Cone.fmu beyond Fixed friction, through the packed FMU with fmpy.
 
-Thermal friction models (numerics.md F3, adiabatic rise, heat flow through port H, relock after
+Thermal friction models (docs/design/numerics.md F3, adiabatic rise, heat flow through port H, relock after
 cooling), friction tables (VelocityDependent closed form, Smooth = makima in 1-D and 2-D against
-scipy, numerics.md T1, extrapolation Error), the conserving-port shift linkage (cone.md section
-7), and the energy and momentum balances of cone.md section 8 in every friction model.
+scipy, docs/design/numerics.md T1, extrapolation Error), the conserving-port shift linkage (docs/design/cone.md section
+7), and the energy and momentum balances of docs/design/cone.md section 8 in every friction model.
 
 What an output row means: fmpy sets the inputs (interpolated in the input table at t_k) before
 the doStep from t_k to t_k+1 and records the outputs after it, so the row at t_k+1 is the state
@@ -12,7 +12,7 @@ Outputs have no direct feedthrough. An input event (a repeated time in the table
 there, so input jumps happen exactly at their table times. Every case uses the unit-radius
 geometry (alpha = 90 deg, d_i = 0, d_o = 3 m: r_eff = 1 m), so tau_K / F_N = mu_K and
 tau_S / F_N = mu_S. A row that falls within 1e-9 s of an event time may show the state on
-either side of it (an event within the end-of-step comparison of numerics.md is taken at the
+either side of it (an event within the end-of-step comparison of docs/design/numerics.md is taken at the
 start of the next step); discrete outputs are only compared away from such times.
 
 Event times come from the outputs where a closed form allows it, otherwise from the FMU's
@@ -28,7 +28,7 @@ RTOL_INTEGRATOR (1e-6): the FMU's default rtol, for exponential or nonlinear mot
   relative to the scale of the quantity (the run's largest speed, temperature rise, ...).
 TABLE_RTOL (1e-12): a makima value computed by scipy and by the FMU with the same formulas
   differs by round-off only: a few ulp, amplified at most ten-fold by the weights' quotients.
-T1 values: 1e-13, as numerics.md states; the node slopes, printed to 12 digits, to 1e-12.
+T1 values: 1e-13, as docs/design/numerics.md states; the node slopes, printed to 12 digits, to 1e-12.
 Linkage: X_TOL = 3e-8 m, N_TOL = 0.03 N (the justification is next to their definition).
 Relock reference: solve_ivp at rtol 1e-10 is 1e4 times more accurate than the FMU; the bounds
   are derived from the FMU's rtol 1e-6 next to the test.
@@ -53,7 +53,7 @@ RTOL_INTEGRATOR = 1e-6
 TABLE_RTOL = 1e-12
 NEAR_EVENT = 1e-9  # s: rows this close to an event may show either side of it
 
-# Enumeration values (interface.md: items numbered from 1 in the order listed)
+# Enumeration values (docs/design/interface.md: items numbered from 1 in the order listed)
 FIXED, VELOCITY, TEMPERATURE, TEMPERATURE_VELOCITY = 1, 2, 3, 4  # FrictionModel
 LINEAR, SMOOTH = 1, 2  # Interpolation
 EXTRAPOLATE, NEAREST, ERROR = 1, 2, 3  # Extrapolation: Linear, Nearest, Error
@@ -64,14 +64,14 @@ POSITIVE, NEGATIVE = 1, 2  # LinkageTravelDirection
 J_B, J_F = 0.05, 0.2
 J = J_B + J_F
 UNIT_RADIUS = dict(alpha=math.pi / 2, d_i=0.0, d_o=3.0)
-# F1 of numerics.md: slips (w = -100 at the start, F lags) and locks; tau_req = 4.4 N.m.
+# F1 of docs/design/numerics.md: slips (w = -100 at the start, F lags) and locks; tau_req = 4.4 N.m.
 F1_PARAMS = dict(UNIT_RADIUS, J_B=J_B, J_F=J_F, w_B_start=100.0, w_F_start=0.0,
                  mu_kinetic=0.2, mu_static=0.25, friction_model=FIXED, initial_state=UNLOCKED)
 F1_INPUTS = dict(tau_B=5.0, tau_F=-2.0, N=100.0)
 
 
 def vector(name, values):
-    """Start values of the table parameters name[1..n] (interface.md structured naming)."""
+    """Start values of the table parameters name[1..n] (docs/design/interface.md structured naming)."""
     return {f"{name}[{i + 1}]": float(v) for i, v in enumerate(values)}
 
 
@@ -81,7 +81,7 @@ def matrix(name, rows):
 
 def test_effective_radius_from_the_contact_integral():
     """conftest.r_eff, the friction torque of uniform pressure integrated over the contact
-    surface: the published default (cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m)
+    surface: the published default (docs/design/cone.md section 2: 150 mm, 100 mm, 12 deg give 0.30462 m)
     and the unit-radius geometry of every case here, a flat disc of radius R = 1.5 m, whose
     torque over axial force is (2/3) R^3 / R^2 = 1 m (exactly, to round-off)."""
     assert abs(r_eff(0.15, 0.10, 12 * RAD_PER_DEG) - 0.30462) <= 5e-6
@@ -123,7 +123,7 @@ def makima(x, y, xi):
 
 
 def makima_2d(temperatures, speeds, mu, T, u):
-    """cone.md section 5, 2-D Smooth: makima along |w| in each temperature row, then along T."""
+    """docs/design/cone.md section 5, 2-D Smooth: makima along |w| in each temperature row, then along T."""
     return np.array([
         makima(temperatures, [makima(speeds, row, uk) for row in mu], Tk) for Tk, uk in zip(T, u)
     ])
@@ -134,7 +134,7 @@ def intervals_visited(breakpoints, values):
 
 
 # ---------------------------------------------------------------------------------------------
-# 1. numerics.md F3: unlock by heating inside a step
+# 1. docs/design/numerics.md F3: unlock by heating inside a step
 
 F3_PARAMS = dict(
     UNIT_RADIUS, J_B=J_B, J_F=J_F, w_B_start=0.0, w_F_start=0.0, friction_model=TEMPERATURE,
@@ -232,7 +232,7 @@ def test_velocity_dependent_linear_table_closed_form(cone, H):
 
 
 # ---------------------------------------------------------------------------------------------
-# 3. Smooth (makima) tables against scipy, and numerics.md T1
+# 3. Smooth (makima) tables against scipy, and docs/design/numerics.md T1
 
 T1_X = [1, 2, 3, 4, 5, 5.5, 7, 8, 9, 9.5, 10]
 T1_V = [0, 0, 0, 0.5, 0.4, 1.2, 1.2, 0.1, 0, 0.3, 0.6]
@@ -243,8 +243,8 @@ T1_SLOPES = [0, 0, 0, 0.359375, 0.325, 0.643902439024, -0.66, -0.465384615385, 0
 
 
 def test_t1_scipy_makima_reproduces_the_spec_values():
-    """Our reading of cone.md section 5 (makima as scipy, Linear extrapolation with the end-node
-    derivative) reproduces the numbers printed in numerics.md T1, independently of Rust."""
+    """Our reading of docs/design/cone.md section 5 (makima as scipy, Linear extrapolation with the end-node
+    derivative) reproduces the numbers printed in docs/design/numerics.md T1, independently of Rust."""
     f = Akima1DInterpolator(T1_X, T1_V, method="makima")
     assert_close(f(T1_AT), T1_VALUES, rtol=0, atol=1e-13, what="T1 values")
     assert_close(f(T1_X, 1), T1_SLOPES, rtol=0, atol=1e-12, what="T1 node slopes")
@@ -367,7 +367,7 @@ def test_temperature_rise_is_heat_over_thermal_mass(cone, model, kind, H):
 
 
 # ---------------------------------------------------------------------------------------------
-# 5. Energy and momentum balance (cone.md section 8) in every friction model and with the linkage
+# 5. Energy and momentum balance (docs/design/cone.md section 8) in every friction model and with the linkage
 
 def sampled_rows(stop, f):
     """Input rows every 10 ms with the values f(t) (fmpy interpolates linearly between rows)."""
@@ -410,7 +410,7 @@ def test_energy_and_momentum_balance(cone, name, H):
 # ---------------------------------------------------------------------------------------------
 # 6. Conserving port: the shift linkage's closed form
 
-B_LINK, K_STOP, C_STOP, GAP = 100.0, 1e6, 1000.0, 3e-3  # defaults of interface.md
+B_LINK, K_STOP, C_STOP, GAP = 100.0, 1e6, 1000.0, 3e-3  # defaults of docs/design/interface.md
 LAMBDA = K_STOP / (B_LINK + C_STOP)
 # The linkage position is integrated with an absolute tolerance of about rtol * 3 mm = 3e-9 m;
 # X_TOL allows ten times that. The contact force is K_STOP times a position error, so the normal
@@ -556,7 +556,7 @@ RELOCK_ROWS = [row for t0, t1, q in RELOCK_Q_H for row in ((t0, dict(RELOCK_TORQ
 
 
 def relock_reference():
-    """cone.md sections 1-4 and 6, written out here, integrated with solve_ivp.
+    """docs/design/cone.md sections 1-4 and 6, written out here, integrated with solve_ivp.
 
     State y = (w_B, w_F, phi_B, phi_F, T, E_loss); mode 0 (locked) or -1/+1 (slipping).
     Returns (events [(t, from_mode, to_mode)], y at the end).

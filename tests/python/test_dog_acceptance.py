@@ -1,8 +1,8 @@
 """The two implemented torque transmission models of fmu/Dog.fmu, through the packed FMU with fmpy.
 
-TwoMode (dog.md section 2) and FrictionClutchApproximation (section 3, with the shift linkage of
-section 6 and the thermal port), checked against closed-form solutions of dog.md sections 1-3
-and 6 as the FMU's documentation states them, plus the energy and momentum balances of cone.md
+TwoMode (docs/design/dog.md section 2) and FrictionClutchApproximation (section 3, with the shift linkage of
+section 6 and the thermal port), checked against closed-form solutions of docs/design/dog.md sections 1-3
+and 6 as the FMU's documentation states them, plus the energy and momentum balances of docs/design/cone.md
 section 8 and step-size independence. Every case is simulated with fmpy.simulate_fmu
 (co-simulation, output interval = communication step size H) at several H, including step sizes
 that do not divide the event times or the stop time (fmpy then shortens the last step to land on
@@ -153,7 +153,7 @@ def check_torque_limit(r, direction, t_max, what):
 
 
 def check_balances(r, table, what, jr=J_R, jh=J_H):
-    """Momentum and energy balance (cone.md section 8) at every communication point.
+    """Momentum and energy balance (docs/design/cone.md section 8) at every communication point.
 
     Inputs are constant over each step, so integral(tau_R + tau_H) dt = sum (tau_R,k + tau_H,k) h_k
     and integral(tau_R w_R + tau_H w_H) dt = sum tau_R,k (phi_R,k+1 - phi_R,k) + tau_H,k (...)
@@ -232,7 +232,7 @@ def two_mode_exact(t, segments, w_R0, w_H0, dphi0=0.0, jr=J_R, jh=J_H):
 def test_default_run_engages_at_once(dog_fmu_path):
     md = fmpy.read_model_description(str(dog_fmu_path))
     start = {v.name: v.start for v in md.modelVariables if v.start is not None}
-    # The closed form needs these defaults (interface.md / the FMU's documentation).
+    # The closed form needs these defaults (docs/design/interface.md / the FMU's documentation).
     assert int(start["torque_transmission_model"]) == TWO_MODE
     assert int(start["two_mode_shift_linkage_model"]) == LOGIC
     assert float(start["S"]) > 0.5 and float(start["tau_R"]) == 0.0 and float(start["tau_H"]) == 0.0
@@ -489,7 +489,7 @@ def test_friction_slip_at_partial_overlap_then_lock(dog, case, direction, H):
 # 5. Thermal port: locked start, heated by Q_T until f T_max(T) falls to |tau_req|
 
 def vector(name, values):
-    """Start values of the table parameters name[1..n] (interface.md structured naming)."""
+    """Start values of the table parameters name[1..n] (docs/design/interface.md structured naming)."""
     return {f"{name}[{i + 1}]": float(v) for i, v in enumerate(values)}
 
 
@@ -515,7 +515,7 @@ def t_max_table(T):
 
 
 def thermal_reference():
-    """cone.md section 3 / dog.md section 3 after the unlock, integrated by solve_ivp.
+    """docs/design/cone.md section 3 / docs/design/dog.md section 3 after the unlock, integrated by solve_ivp.
 
     State (phi_R, phi_H, w_R, w_H, T, E_loss) from t_u; the breakpoint T = 400 K (Nearest
     beyond it) is an event, so each piece is smooth.

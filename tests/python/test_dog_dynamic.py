@@ -1,5 +1,5 @@
-"""The dynamic models of the packed fmu/Dog.fmu through fmpy: DynamicWithBacklash (numerics.md
-D1, D2, D3) and DynamicModal (dog.md section 5).
+"""The dynamic models of the packed fmu/Dog.fmu through fmpy: DynamicWithBacklash (docs/design/numerics.md
+D1, D2, D3) and DynamicModal (docs/design/dog.md section 5).
 
 What an output row means: fmpy sets the inputs at t_k, the FMU holds them over the step and the
 row at t_k+1 is the state at the end of that step (no direct feedthrough).
@@ -37,7 +37,7 @@ def run(dog, start, h, stop, **inputs):
 
 
 def impact(dog, c_backlash, h, stop):
-    """numerics.md D1/D2: engaged at the positive flank, closing at 10 rad/s, no torques."""
+    """docs/design/numerics.md D1/D2: engaged at the positive flank, closing at 10 rad/s, no torques."""
     start = {
         "torque_transmission_model": BACKLASH,
         "initial_state": LOCKED,
@@ -76,7 +76,7 @@ def test_d1_deepest_penetration(dog):
     # eps'' dt^2 / 2 = (k eps / J_eff) dt^2 / 2 = 2e-11 rad at most.
     r = impact(dog, 100.0, 1e-8, 6e-5)
     assert float(np.max(r["dphi"])) - B == pytest.approx(1.7907671775e-4, abs=3e-11)
-    # numerics.md prints 1.790767139e-4 (a coarser computation; see physics::backlash).
+    # docs/design/numerics.md prints 1.790767139e-4 (a coarser computation; see physics::backlash).
     assert float(np.max(r["dphi"])) - B == pytest.approx(1.790767139e-4, abs=1e-10)
 
 
@@ -176,7 +176,7 @@ def test_modal_results_do_not_depend_on_the_step_size(dog):
     assert ref["mode"][-1] == 0
 
 
-# DynamicWithBacklash with the conserving-port linkage (dog.md sections 4 and 6). Its linkage
+# DynamicWithBacklash with the conserving-port linkage (docs/design/dog.md sections 4 and 6). Its linkage
 # follows the exact solution of its force balance while the teeth carry no torque; while they
 # are latched it is integrated by DP5 at rtol 1e-6 with the travel's absolute tolerance
 # 1e-3 rtol (g + h) = 1.3e-11 m. In these cases the latched linkage moves at a constant speed
@@ -213,7 +213,7 @@ def test_backlash_port_held_at_the_teeth_until_they_align(dog, h):
 
 
 def linkage_speed(f, f_tooth):
-    """The root of b v + f_tooth tanh(v / v_threshold) = f (dog.md section 6, free linkage)."""
+    """The root of b v + f_tooth tanh(v / v_threshold) = f (docs/design/dog.md section 6, free linkage)."""
     return brentq(lambda v: B_LINK * v + f_tooth * math.tanh(v / 0.01) - f, -1e3, 1e3, xtol=1e-15, rtol=1e-15)
 
 

@@ -1,4 +1,4 @@
-"""FMU state across processes (numerics.md P1, fmi.md "FMU state"), through fmpy's FMU2Slave.
+"""FMU state across processes (docs/design/numerics.md P1, docs/design/fmi.md "FMU state"), through fmpy's FMU2Slave.
 
 One Python process runs an FMU to 0.3 s, takes and serializes its state into a file, and runs on
 to 0.6 s; another process, with a fresh instance of a freshly loaded library, deserializes the

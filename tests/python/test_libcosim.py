@@ -243,7 +243,7 @@ def test_dog_default_engages_at_once(dog, dog_fmu_path):
     md = dog.model_description
     lc = libcosim_run(dog_fmu_path)
     assert_same(lc, dog.simulate({}, None, 1e-3, float(md.defaultExperiment.stopTime)), "Dog default")
-    # S = 1 at |w| = 3 rpm < w_threshold: engaged from t = 0, speeds merged (dog.md 1, 2).
+    # S = 1 at |w| = 3 rpm < w_threshold: engaged from t = 0, speeds merged (docs/design/dog.md 1, 2).
     d = fmu_defaults(md)
     j_r, j_h, w_r, w_h = (d[n] for n in ("J_R", "J_H", "w_R_start", "w_H_start"))
     assert np.all(lc["mode"] == 1)
@@ -255,7 +255,7 @@ def test_dog_default_engages_at_once(dog, dog_fmu_path):
 def test_dog_start_values_and_a_shift_command_that_waits(dog, dog_fmu_path):
     """A heavier ring at 1000 rpm, the hub at 900 rpm driven by tau_H = 2 N.m, both set as
     start values (a parameter, a start speed, inputs); the shift command S comes at 20 ms
-    through the override manipulator and waits until |w| < w_threshold (dog.md 2)."""
+    through the override manipulator and waits until |w| < w_threshold (docs/design/dog.md 2)."""
     md = dog.model_description
     d = fmu_defaults(md)
     j_r, j_h, w_r, w_thr = 0.02, d["J_H"], d["w_R_start"], d["w_threshold"]

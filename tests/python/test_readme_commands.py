@@ -80,7 +80,7 @@ def check_cone_n300(r, _command):
 
 
 def check_cone_torques(r, _command):
-    # No torque on F, 20 N.m on B: the angular momentum grows at 20 N.m (cone.md section 8).
+    # No torque on F, 20 N.m on B: the angular momentum grows at 20 N.m (docs/design/cone.md section 8).
     p = dict(fmu_defaults(CONE_FMU), J_B=0.1, w_F_start=0.0)
     momentum = p["J_B"] * r["w_B"] + p["J_F"] * r["w_F"]
     expected = p["J_B"] * p["w_B_start"] + 20.0 * r["time"]
@@ -103,7 +103,7 @@ def check_dog_default(r, _command):
 
 
 def check_dog_friction(r, command):
-    # The torque limit f T_max with the lever f = (x_S - g - z) / (h - z) (dog.md section 4)
+    # The torque limit f T_max with the lever f = (x_S - g - z) / (h - z) (docs/design/dog.md section 3)
     # slips the shafts together at a constant rate: the slip w_R - w_H falls linearly to 0 in
     # J_red (w_R0 - w_H0) / (f T_max).
     p = dict(fmu_defaults(DOG_FMU), **{k: float(v) for k, v in start_values(command).items()})
@@ -130,7 +130,7 @@ def check_dog_backlash(r, _command):
 
 def check_cone_no_stop(r, _command):
     # The massless linkage with viscous friction b = translational_viscous_coefficient moves at
-    # F_S / b (cone.md section 7); without the back stop nothing holds it at 0.
+    # F_S / b (docs/design/cone.md section 7); without the back stop nothing holds it at 0.
     b = fmu_defaults(CONE_FMU)["translational_viscous_coefficient"]
     assert r["X"][-1] == pytest.approx(-100.0 / b * 0.1, rel=1e-9)
     assert f"X = {r['X'][-1] * 1e3:.0f} mm at 0.1 s" in README.read_text()

@@ -61,7 +61,7 @@ def test_fmpy_reproduces_the_reference_result_exactly(fmu):
 
 def test_the_cone_reference_result_is_right():
     """Default Cone run (no torques, no drag; test_cone_acceptance.py checks these defaults):
-    kinetic friction tau_K = mu_k N r_eff (cone.md) until the lock, then one speed, and the
+    kinetic friction tau_K = mu_k N r_eff (docs/design/cone.md) until the lock, then one speed, and the
     merge loses all the kinetic energy of the relative motion. The slip falls linearly, which
     the integrator reproduces to round-off and the lock is located on it, so everything holds
     to 1e-9; the lock time is the slip's zero crossing through the last two slipping samples

@@ -4,8 +4,8 @@ fmpy command line, the one README.md shows, and checked against the physics it i
 Each command runs once per session, in a temporary directory that links the repository's fmu/
 and scenarios/, so that its relative paths are the README's and the repository's out/ is left
 alone. Expected values come from the scenario's files (start values and input table) through
-the closed forms of shared/spec (cone.md, dog.md, numerics.md) and the parameter defaults stated
-there, never from the FMU's outputs. Where an event time is read off the outputs, the reading is
+the closed forms of docs/design (cone.md, dog.md, numerics.md) and the parameter defaults
+stated there, never from the FMU's outputs. Where an event time is read off the outputs, the reading is
 explained next to it.
 
 What an output row means: fmpy sets the inputs (interpolated in the input table at t_k) before
@@ -51,7 +51,7 @@ NEAR_EVENT = 1e-9  # s: rows this close to an event may show either side of it
 NAMES = scenarios.names()
 SHAFTS = {"Cone": ("B", "F"), "Dog": ("R", "H")}  # (base, follower): w = w_follower - w_base
 
-# Parameter defaults of interface.md, cone.md section 7 and dog.md section 7, for the parameters
+# Parameter defaults of docs/design/interface.md, docs/design/cone.md section 7 and docs/design/dog.md section 7, for the parameters
 # a scenario leaves at their default.
 SPEC_DEFAULTS = {
     "Cone": dict(d_o=0.15, d_i=0.10, alpha=12.0 * RAD_PER_DEG, F_threshold=1.0, c_visc=0.0,
@@ -177,7 +177,7 @@ def test_readme_shows_each_command_verbatim():
 
 
 # ---------------------------------------------------------------------------------------------
-# Energy and momentum (cone.md section 8) for every scenario
+# Energy and momentum (docs/design/cone.md section 8) for every scenario
 
 @pytest.mark.parametrize("name", NAMES)
 def test_energy_and_momentum_balance(runs, name):
@@ -242,7 +242,7 @@ def test_synchronizer_locks_at_the_closed_form_time(runs):
     tau_B, tau_F, F_max = u["tau_B"][0], u["tau_F"][0], np.max(u["F_S"])
     t_ramp = table["time"][np.argmax(table["F_S"] == F_max)]  # F_S is held at F_max from here
 
-    # The massless linkage (cone.md section 7) with the back stop idle (x >= 0, F_S >= 0):
+    # The massless linkage (docs/design/cone.md section 7) with the back stop idle (x >= 0, F_S >= 0):
     # b x' = F_S - F_c, so the normal force's impulse is integral(F_S) - b x, at any time, and
     # the linkage travels freely (F_c = 0) until b x = integral(F_S) reaches b g.
     I_S = integral(u["F_S"], t)
@@ -253,9 +253,9 @@ def test_synchronizer_locks_at_the_closed_form_time(runs):
 
     t_c = brentq(lambda x: impulse_S(x) - b * g, 0.0, t_ramp, xtol=1e-15)
     # At the contact the force jumps to c F_S / (b + c) (the damper at the free speed F_S / b),
-    # above F_threshold: F_N = F_c from then on (cone.md section 2).
+    # above F_threshold: F_N = F_c from then on (docs/design/cone.md section 2).
     assert c * np.interp(t_c, t, np.append(u["F_S"], u["F_S"][-1])) / (b + c) > param(scenario, "F_threshold")
-    # Slipping with F lagging (w < 0), tau = +tau_K = mu_k F_N r_eff on F (cone.md section 2):
+    # Slipping with F lagging (w < 0), tau = +tau_K = mu_k F_N r_eff on F (docs/design/cone.md section 2):
     # w(t) = w0 + (tau_F / J_F - tau_B / J_B) t + mu_k r_eff (1/J_B + 1/J_F) (integral(F_S) - b x).
     # Once pressed, the cup's penetration settles to F_max / k at the rate lambda = k / (b + c);
     # at the lock it has settled (checked below), so x = g + F_max / k there.
@@ -289,7 +289,7 @@ def test_synchronizer_locks_at_the_closed_form_time(runs):
     assert_close(r["tau"][settled], mu_k * F_max * radius, rtol=EXACT, atol=0, what="tau while slipping")
     assert_close(r["tau_K"][settled], mu_k * F_max * radius, rtol=EXACT, atol=0, what="tau_K")
 
-    # Locked: one inertia, tau = tau_req = (J_F tau_B - J_B tau_F) / (J_B + J_F) (cone.md section 3),
+    # Locked: one inertia, tau = tau_req = (J_F tau_B - J_B tau_F) / (J_B + J_F) (docs/design/cone.md section 3),
     # well inside the static limit; both shafts at the momentum's speed.
     locked = t > t_lock + NEAR_EVENT
     J = J_B + J_F
@@ -317,16 +317,16 @@ def test_heating_unlocks_when_the_static_limit_falls_to_the_carried_torque(runs)
     temperatures = [sv[f"temperature_vector[{i + 1}]"] for i in range(sv["n_T"])]
     mu_S = [sv[f"mu_static_T_vector[{i + 1}]"] for i in range(sv["n_T"])]
     mu_K = [sv[f"mu_kinetic_T_vector[{i + 1}]"] for i in range(sv["n_T"])]
-    # the default geometry's effective radius, as cone.md prints it
+    # the default geometry's effective radius, as docs/design/cone.md prints it
     radius = r_eff(*(param(scenario, n) for n in ("d_o", "d_i", "alpha")))
     assert radius == pytest.approx(0.30462, abs=5e-6)
     N_r = N * radius
 
     def limit(T, mu):
-        """Linear table with Nearest extrapolation (extrapolation_method 2), cone.md sections 4, 5."""
+        """Linear table with Nearest extrapolation (extrapolation_method 2), docs/design/cone.md sections 4, 5."""
         return np.interp(T, temperatures, mu) * N_r
 
-    # Locked (numerics.md F3): no friction loss, so T = T0 + Q_H t / m; the constraint torque
+    # Locked (docs/design/numerics.md F3): no friction loss, so T = T0 + Q_H t / m; the constraint torque
     # tau_req = (J_F tau_B - J_B tau_F) / J is constant; it unlocks when tau_S(T) falls to it.
     tau_req = (J_F * tau_B - J_B * tau_F) / (J_B + J_F)
     T_unlock = brentq(lambda T: limit(T, mu_S) - tau_req, temperatures[0], temperatures[-1], xtol=1e-13)
@@ -351,7 +351,7 @@ def test_heating_unlocks_when_the_static_limit_falls_to_the_carried_torque(runs)
     coefficients = np.polyfit(t[k_un:k_un + 3], r["w"][k_un:k_un + 3], 2)
     t_zero = min(np.roots(coefficients).real, key=lambda x: abs(x - t[k_un]))
     assert abs(t_zero - t_unlock) <= 1e-5
-    # Slip heating: T = T0 + (E_loss + Q_H t) / m (cone.md section 6), to the integrator's rtol of
+    # Slip heating: T = T0 + (E_loss + Q_H t) / m (docs/design/cone.md section 6), to the integrator's rtol of
     # the temperature rise; it makes T rise faster than Q_H / m after the unlock.
     rise = r["T"][-1] - T0
     assert_close(r["T"] - T0, (r["E_loss"] + Q_H * t) / m, rtol=0, atol=RTOL_INTEGRATOR * rise, what="T balance")
@@ -384,7 +384,7 @@ def test_dog_shift_engages_only_after_the_speeds_match(runs):
     assert k_m > 0 and abs(slip[0]) > 50 * w_th
     t_match = zero_crossing(t[k_m - 1], abs(slip[k_m - 1]) - w_th, t[k_m], abs(slip[k_m]) - w_th)
 
-    # The linkage (dog.md sections 5, 6): F_S jumps to F at t_F; free at v = F / b_free until the
+    # The linkage (docs/design/dog.md sections 5, 6): F_S jumps to F at t_F; free at v = F / b_free until the
     # tooth tips at x_e = g; blocked (|w| >= w_threshold), the block pushes back with
     # k pen + C v, so (b_free + C) v = F - k pen and the linkage is held (static contact) once
     # v < v_static, at pen = (F - v_static (b_free + C)) / k. Released when |w| < w_threshold, it
@@ -417,7 +417,7 @@ def test_dog_shift_engages_only_after_the_speeds_match(runs):
     assert_close(t[engaging] - (r["X"][engaging] - g - z) * b_engaged / F, t_engage, rtol=0,
                  atol=EVENT_TIME_TOL, what="engagement time from X")
 
-    # Engaged: rigid lock (dog.md section 1), the speeds merged conserving momentum, the impact
+    # Engaged: rigid lock (docs/design/dog.md section 1), the speeds merged conserving momentum, the impact
     # loss J_R J_H / J w^2 / 2 in E_loss, tau the constraint torque of the held inputs.
     after = t > t_engage + NEAR_EVENT
     L = J_R * sv["w_R_start"] + J_H * sv["w_H_start"] + integral(u["tau_R"] + u["tau_H"], t)
@@ -467,7 +467,7 @@ def test_rattle_teeth_hit_flank_to_flank(runs):
     assert_close(r["w"][:first], w_free[:first], rtol=0, atol=1e-12, what="first free flight w")
     assert np.all(r["tau"][:first] == 0.0)
 
-    # The contact torque is the ElastoBacklash law of dog.md section 4 at every row (latched gap
+    # The contact torque is the ElastoBacklash law of docs/design/dog.md section 4 at every row (latched gap
     # centre 0: theta = dphi), evaluated on the row's dphi and w: the same arithmetic, round-off.
     theta, w = r["dphi"], r["w"]
     tc = np.where(theta > b, k * (theta - b), np.where(theta < -b, k * (theta + b), 0.0))

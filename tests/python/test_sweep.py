@@ -3,7 +3,7 @@ fmu/Cone.fmu on Dask.
 
 One small grid (normal force N x kinetic coefficient mu_kinetic, 4 x 3 = 12 runs of 0.1 s) is
 simulated on a real LocalCluster of 2 worker processes and in the serial loop; the tables must
-be identical, and every row must agree with the closed form of cone.md for the defaults of
+be identical, and every row must agree with the closed form of docs/design/cone.md for the defaults of
 Cone.fmu (no external torques, no viscous drag, Fixed friction):
 
   tau_K  = mu_kinetic N r_eff,   r_eff = (d_o^3 - d_i^3) / (3 sin(alpha) (d_o^2 - d_i^2))
@@ -22,7 +22,7 @@ TIME_TOL = 1e-9 s for t_lock_interp: while slipping, the slip is linear in time,
 FMU's Dormand-Prince integrator reproduces exactly (it is exact for polynomials of degree <= 4),
 so the two slipping samples before the lock lie on the exact line and the extrapolated zero
 crossing is exact up to round-off (about 1e-16 relative per step over at most 100 steps, far
-below 1e-12 s). 1e-9 s is the spec's event-time tolerance (numerics.md F1).
+below 1e-12 s). 1e-9 s is the design's event-time tolerance (docs/design/numerics.md F1).
 t_lock_sample is a communication point: the FMU locates the lock inside the step and reports it
 at the end of that step, so t_lock <= t_lock_sample < t_lock + step (with 1e-12 s of slack for
 the round-off of the comparison).
@@ -30,7 +30,7 @@ RTOL = 1e-9 for E_loss and the final speeds: the friction power |w| tau_K is lin
 its integral quadratic, again exact for the integrator; the merge at the located lock adds
 0.5 J_red w^2 of the residual slip w, which the event location (to about 1e-13 s, times a slip
 rate below 1e4 rad/s^2) makes smaller than 1e-16 J. What is left is round-off, below 1e-12
-relative; 1e-9 keeps a margin and would still show any integration error at the spec's
+relative; 1e-9 keeps a margin and would still show any integration error at the design's
 default tolerance of 1e-6.
 """
 
@@ -185,7 +185,7 @@ def test_lock_times_and_energy_match_the_closed_form(dask_table, defaults, confi
     assert d["friction_model"] == 1 and d["shift_linkage_model"] == 1 and d["initial_state"] == 1
     assert d["F_threshold"] < dask_table["N"].min()
     r_eff = conftest_r_eff(d["d_o"], d["d_i"], d["alpha"])
-    assert math.isclose(r_eff, 0.30462, abs_tol=5e-6)  # the value cone.md states
+    assert math.isclose(r_eff, 0.30462, abs_tol=5e-6)  # the value docs/design/cone.md states
     j_b, j_f, w_b0, w_f0 = d["J_B"], d["J_F"], d["w_B_start"], d["w_F_start"]
     j_red = j_b * j_f / (j_b + j_f)
     w_lock = (j_b * w_b0 + j_f * w_f0) / (j_b + j_f)

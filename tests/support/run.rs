@@ -112,10 +112,10 @@ pub struct Shafts {
     pub stores_energy: bool,
 }
 
-/// cone.md section 8 (numerics.md F6) from the outputs: the angular momentum changes by the
-/// external impulse only (1e-9 relative), and the kinetic energy by the external work less
-/// the dissipated energy (1e-6 relative). Inputs are piecewise constant over the steps, so the
-/// impulse and work per step are exact: `tau h` and `tau (phi(t + h) - phi(t))`.
+/// docs/design/cone.md section 8 (docs/design/numerics.md F6) from the outputs: the angular
+/// momentum changes by the external impulse only (1e-9 relative), and the kinetic energy by the
+/// external work less the dissipated energy (1e-6 relative). Inputs are piecewise constant over the
+/// steps, so the impulse and work per step are exact: `tau h` and `tau (phi(t + h) - phi(t))`.
 pub fn check_balances<V>(run: &Run<V>, j: (f64, f64), shafts: impl Fn(&V) -> Shafts) {
     let momentum = |s: &Shafts| j.0 * s.w.0 + j.1 * s.w.1;
     let energy = |s: &Shafts| 0.5 * (j.0 * s.w.0 * s.w.0 + j.1 * s.w.1 * s.w.1);

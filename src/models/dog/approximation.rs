@@ -1,5 +1,5 @@
-//! Friction clutch approximation (dog.md section 3): a Fundamental Friction Clutch whose torque
-//! limit follows the tooth overlap,
+//! Friction clutch approximation (docs/design/dog.md section 3): a Fundamental Friction Clutch
+//! whose torque limit follows the tooth overlap,
 //!
 //! ```text
 //! f     = clamp((delta - z) / (h - z), 0, 1)      delta = x_e - g, the tooth overlap
@@ -8,11 +8,11 @@
 //! ```
 //!
 //! with the lock/unlock state machine of [`crate::physics::friction`]. The linkage position is
-//! prescribed (`x_S`, physical signal) or follows the force `F_S` on a massless linkage with
-//! stops (conserving port, dog.md section 6): the back hard stop at `x_e = 0`, the end stop at
-//! full engagement `x_e = g + h`, and a blocking stop at `x_e = g` while the relative speed is
-//! above `delta_w_threshold`, raised only while the teeth have not met yet (`x_e <= g`). All
-//! stops use `k_hard_stop` and `c_hard_stop`.
+//! prescribed (`x_S`, physical signal) or follows the force `F_S` on a massless linkage with stops
+//! (conserving port, docs/design/dog.md section 6): the back hard stop at `x_e = 0`, the end stop
+//! at full engagement `x_e = g + h`, and a blocking stop at `x_e = g` while the relative speed is
+//! above `delta_w_threshold`, raised only while the teeth have not met yet (`x_e <= g`). All stops
+//! use `k_hard_stop` and `c_hard_stop`.
 
 use crate::instance::Experiment;
 use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
@@ -301,7 +301,7 @@ fn blocked_name(blocked: bool) -> &'static str {
 }
 
 impl Rhs<NX> for Clutch {
-    /// dog.md sections 1 and 3 with the friction sign of the mode.
+    /// docs/design/dog.md sections 1 and 3 with the friction sign of the mode.
     fn derivatives(&self, t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
         let locked = self.mode.clutch == ClutchMode::Locked;
         let (tau, p_loss) = if locked {
@@ -611,8 +611,8 @@ impl System<NX> for Clutch {
         v.engaged = q.tau_max > 0.0;
         v.locked = locked;
         v.mode = self.mode.clutch.output();
-        // dog.md section 3: the tooth contact force f T_max / r; with the conserving port
-        // plus the force of the stop the linkage rests against **[decision]**.
+        // docs/design/dog.md section 3: the tooth contact force f T_max / r; with the conserving
+        // port plus the force of the stop the linkage rests against **[decision]**.
         v.F_linkage = q.tau_max / self.p.teeth_mean_radius + q.f_stop;
         v.P_loss = if locked { 0.0 } else { (q.w * q.tau_max).abs() };
         v.E_loss = x[E_LOSS];

@@ -1,9 +1,9 @@
 //! Dog.fmu: the Dog Clutch (Engee `Engee1DMechanical.Clutches.Dog`) between two rigid shafts,
-//! ring R (input shaft, the base) and hub H (output shaft, the follower) (`dog.md`).
+//! ring R (input shaft, the base) and hub H (output shaft, the follower) (`docs/design/dog.md`).
 //!
 //! The block offers four torque transmission models, one module each; this module holds the
 //! interface they share and chooses between them at initialization:
-//! - [`two_mode`]: engaged or disengaged, switched by a command (dog.md section 2);
+//! - [`two_mode`]: engaged or disengaged, switched by a command (docs/design/dog.md section 2);
 //! - [`approximation`]: the friction clutch approximation (section 3);
 //! - [`backlash`]: teeth with backlash and a stiff contact, solved exactly (section 4);
 //! - [`modal`]: engagement modes of the shift linkage with the engagement block (section 5).
@@ -111,7 +111,7 @@ const TOOTH_HEIGHT: f64 = 0.01;
 const FULL_ENGAGEMENT: f64 = RING_HUB_BACKLASH + TOOTH_HEIGHT;
 
 model_variables! {
-    /// Every variable of Dog.fmu (`interface.md`), in value-reference order.
+    /// Every variable of Dog.fmu (`docs/design/interface.md`), in value-reference order.
     pub struct DogVariables {
         /// External torque on the ring (input) shaft R
         tau_R: f64 = 0.0, Meta::input(&TORQUE);
@@ -146,6 +146,8 @@ model_variables! {
         engaged: bool = false, Meta::boolean_output();
         /// Shafts locked together
         locked: bool = false, Meta::boolean_output();
+        // The description (in the model description: its words are part of the GUID) names the
+        // design page by its bare name, docs/design/dog.md.
         /// Model-specific state (dog.md): TwoMode 0 disengaged, 1 engaged; FrictionClutchApproximation -1 slipping with w < 0, 0 locked, +1 slipping with w > 0; DynamicWithBacklash 0 disengaged, 1 blocked, 2 free play, 3 teeth in contact; DynamicModal 0 disengaged, 1 blocked, 2 static contact, 3 engaged
         mode: i32 = 0, Meta::integer_output();
         /// Force the clutch exerts on the shift linkage
@@ -288,8 +290,8 @@ fn start_speeds(v: &DogVariables, locked: bool) -> Result<(f64, f64), String> {
     Ok((w_r, w_h))
 }
 
-/// Shift linkage geometry (dog.md section 1), along the engaging direction `x_e = dir x`:
-/// 0 fully disengaged, `g` where the teeth start to overlap, `g + h` fully engaged.
+/// Shift linkage geometry (docs/design/dog.md section 1), along the engaging direction `x_e = dir
+/// x`: 0 fully disengaged, `g` where the teeth start to overlap, `g + h` fully engaged.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Geometry {
     /// `+1` (Positive) or `-1` (Negative).
@@ -303,7 +305,7 @@ struct Geometry {
 }
 
 impl Geometry {
-    /// Checks `h > z > 0` and `g > 0` (dog.md section 1).
+    /// Checks `h > z > 0` and `g > 0` (docs/design/dog.md section 1).
     fn new(v: &DogVariables) -> Result<Geometry, String> {
         let dir = LinkageTravelDirection::parse(v.linkage_travel_direction)?.sign();
         let g = positive("ring_hub_backlash", v.ring_hub_backlash)?;
@@ -356,7 +358,8 @@ impl Model for Dog {
     }
 
     fn retune(&mut self, _v: &DogVariables) -> Result<(), String> {
-        // Dog.fmu has no tunable parameters (interface.md): nothing can change between steps.
+        // Dog.fmu has no tunable parameters (docs/design/interface.md): nothing can change between
+        // steps.
         Ok(())
     }
 

@@ -1,5 +1,5 @@
-//! Dynamic modal (dog.md section 5): the engagement seen as modes of the shift linkage, driven
-//! by the force `F_S` (conserving port).
+//! Dynamic modal (docs/design/dog.md section 5): the engagement seen as modes of the shift linkage,
+//! driven by the force `F_S` (conserving port).
 //!
 //! - Disengaged (`mode` 0): no torque; linkage friction `disengaged_viscous_coefficient`.
 //! - Blocked (1): the tooth tips meet (`x_e >= g`) while `|w| >= w_threshold`; the engagement
@@ -130,7 +130,7 @@ impl Inputs {
     }
 }
 
-/// The engagement modes of dog.md section 5.
+/// The engagement modes of docs/design/dog.md section 5.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 enum Phase {
     Disengaged,

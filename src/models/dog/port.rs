@@ -1,8 +1,8 @@
-//! The conserving-port shift linkage of the Dog Clutch (dog.md section 6), shared by the
-//! friction approximation and the dynamic-with-backlash model: a massless linkage with viscous
-//! friction, the back hard stop at `x_e = 0` (`enable_hard_stop`), the end stop at full
-//! engagement `x_e = g + h`, and the blocking stop at the teeth `x_e = g`, raised while
-//! engagement is not allowed. All stops use `k_hard_stop` and `c_hard_stop`.
+//! The conserving-port shift linkage of the Dog Clutch (docs/design/dog.md section 6), shared by
+//! the friction approximation and the dynamic-with-backlash model: a massless linkage with viscous
+//! friction, the back hard stop at `x_e = 0` (`enable_hard_stop`), the end stop at full engagement
+//! `x_e = g + h`, and the blocking stop at the teeth `x_e = g`, raised while engagement is not
+//! allowed. All stops use `k_hard_stop` and `c_hard_stop`.
 
 use crate::physics::linkage::{Linkage, Side, Stop, Touching};
 use crate::variables::Num;

@@ -1,4 +1,4 @@
-//! Two-mode torque transmission (dog.md section 2): the teeth are either disengaged (no
+//! Two-mode torque transmission (docs/design/dog.md section 2): the teeth are either disengaged (no
 //! torque) or engaged (the shafts locked rigidly, without a torque limit).
 //!
 //! The command is the logic input `S > 0.5`, or a prescribed linkage position `x_S` whose
@@ -123,7 +123,7 @@ impl Clutch {
 }
 
 impl Rhs<NX> for Clutch {
-    /// dog.md section 1: free shafts, or both at the common acceleration.
+    /// docs/design/dog.md section 1: free shafts, or both at the common acceleration.
     fn derivatives(&self, _t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
         (dx[W_R], dx[W_H]) =
             self.p

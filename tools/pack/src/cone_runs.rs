@@ -18,7 +18,7 @@ fn simulate(
     runs::simulate::<Cone>(v, h, t_end, inputs)
 }
 
-/// Enumeration values of interface.md (item 1 first).
+/// Enumeration values of docs/design/interface.md (item 1 first).
 const VELOCITY_DEPENDENT: i32 = 2;
 const TEMPERATURE_DEPENDENT: i32 = 3;
 const SMOOTH: i32 = 2;
@@ -131,7 +131,7 @@ fn velocity_table_run() -> Result<(&'static str, String), String> {
     ))
 }
 
-/// numerics.md F3: a locked clutch heated through port H loses grip at 390 K.
+/// docs/design/numerics.md F3: a locked clutch heated through port H loses grip at 390 K.
 fn heating_run() -> Result<(&'static str, String), String> {
     let mut v = ConeVariables {
         friction_model: TEMPERATURE_DEPENDENT,
@@ -180,7 +180,7 @@ fn heating_run() -> Result<(&'static str, String), String> {
         },
     ];
     Ok((
-        "TemperatureDependent friction with the thermal port (numerics.md F3): 1500 W flow into \
+        "TemperatureDependent friction with the thermal port (docs/design/numerics.md F3): 1500 W flow into \
          a 10 J/K thermal mass; the static limit falls with temperature until, at 390 K \
          (t = 0.6 s, located inside a step of 0.01 s), it no longer holds the 32 N.m the \
          locked shafts need; the clutch slips and friction heats it further.",

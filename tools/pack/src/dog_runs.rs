@@ -12,7 +12,7 @@ use clutch_fmu::variables::units::{DEG_PER_RAD, RAD_PER_DEG, RPM_PER_RAD_S};
 
 type Rows = runs::Rows<DogVariables>;
 
-/// Enumeration values of interface.md (item 1 first).
+/// Enumeration values of docs/design/interface.md (item 1 first).
 const FRICTION_CLUTCH_APPROXIMATION: i32 = 2;
 const PHYSICAL_SIGNAL: i32 = 1;
 const DYNAMIC_WITH_BACKLASH: i32 = 3;

@@ -1,5 +1,5 @@
-//! The conserving-port linkage while the teeth are latched in a gap (dog.md section 6): the
-//! tooth-tooth friction `mu |tau| / r tanh(v_e / v_threshold)` couples the linkage to the
+//! The conserving-port linkage while the teeth are latched in a gap (docs/design/dog.md section 6):
+//! the tooth-tooth friction `mu |tau| / r tanh(v_e / v_threshold)` couples the linkage to the
 //! contact torque, so the linkage has no closed form any more. It is integrated with
 //! [`Dopri5`] over each piece of the relative motion's exact solution ([`Motion`]), from which
 //! the contact torque is evaluated wherever the integrator needs it.

@@ -1,4 +1,4 @@
-//! Dynamic with backlash (dog.md section 4): teeth with a gap between them, a stiff
+//! Dynamic with backlash (docs/design/dog.md section 4): teeth with a gap between them, a stiff
 //! unilateral spring-damper where they touch, and engagement only when the teeth are aligned.
 //!
 //! Modes (the `mode` output): 0 disengaged (tooth overlap below `overlap_length_threshold`),
@@ -13,16 +13,16 @@
 //! solution of [`crate::physics::backlash`] in each contact regime (free, spring-damper, damping
 //! limited, separated), with every regime change and the moment of alignment located on it.
 //! The contact is stiff (`k_backlash = 1e7` N.m/rad is about 7 kHz on the default inertias);
-//! numerics.md measured this approach at 0.03-0.13 us per doStep against 3-5 us for an
+//! docs/design/numerics.md measured this approach at 0.03-0.13 us per doStep against 3-5 us for an
 //! explicit Runge-Kutta method, and it has no truncation error.
 //!
 //! The linkage position is the physical signal `x_S`, or follows the force `F_S` on the
-//! conserving-port linkage of dog.md section 6 (`models::dog::port`):
+//! conserving-port linkage of docs/design/dog.md section 6 (`models::dog::port`):
 //! - Engagement is allowed while the teeth are aligned with a gap and `|w| <=
 //!   delta_w_threshold`. While the linkage is at the teeth (`x_e > g`) and not latched, the
 //!   blocking stop there is raised whenever engagement is not allowed: it holds a linkage that
 //!   arrives, and teeth that leave the gap (or speeds that part) before the overlap reaches `z`
-//!   push the linkage back onto it **\[decision\]**, as dog.md section 4 stops the linkage at
+//!   push the linkage back onto it **\[decision\]**, as docs/design/dog.md section 4 stops the linkage at
 //!   `g` while the teeth are not aligned. Before the teeth the stop cannot be touched and is
 //!   decided on arrival, so the alignment and the speed band are tracked only at the teeth.
 //!   They and the linkage's contacts are discrete state with located changes on the exact
@@ -81,7 +81,8 @@ impl Port {
         })
     }
 
-    /// The tooth friction on the linkage while the teeth carry `tau` (dog.md section 6).
+    /// The tooth friction on the linkage while the teeth carry `tau` (docs/design/dog.md section
+    /// 6).
     fn friction(&self, tau: f64) -> Friction {
         Friction {
             force: self.friction_per_torque * tau.abs(),
@@ -331,8 +332,8 @@ impl DynamicBacklash {
         let dphi = finite("delta_phi_start", v.delta_phi_start)?;
         // Engaged at the start does not need equal speeds here (the teeth have play).
         let (w_r, w_h) = start_speeds(v, false)?;
-        // dog.md section 4: the start angle within half a pitch, or within the play when
-        // engaged.
+        // docs/design/dog.md section 4: the start angle within half a pitch, or within the play
+        // when engaged.
         if locked && dphi.abs() > p.law.b {
             return Err(format!(
                 "initial_state = Locked requires -delta_phi_backlash / 2 <= delta_phi_start <= \
@@ -351,8 +352,8 @@ impl DynamicBacklash {
             ));
         }
         let g = p.geometry;
-        // dog.md section 4: an engaged start is fully engaged; otherwise the linkage starts at
-        // delta_p_start (conserving port).
+        // docs/design/dog.md section 4: an engaged start is fully engaged; otherwise the linkage
+        // starts at delta_p_start (conserving port).
         let x_e = if locked {
             g.g + g.h
         } else {
@@ -464,7 +465,7 @@ impl DynamicBacklash {
     }
 
     /// The contact regime follows the state: re-decided at every communication point, as any
-    /// discrete state is (numerics.md), with the stored energy accounted for.
+    /// discrete state is (docs/design/numerics.md), with the stored energy accounted for.
     fn redecide_regime(&mut self) {
         if let Mode::Engaged { gap, regime } = self.mode {
             let now = self.p.law.regime_at(self.s.rel);
@@ -536,9 +537,9 @@ impl DynamicBacklash {
             }
         }
         if let Some(port) = &self.p.port {
-            // dog.md sections 4 and 6: at the teeth, the blocking stop holds the linkage at
-            // x_e = g while engagement is not allowed; teeth that fall out of alignment before
-            // they latch push the linkage back onto it. Before the teeth it acts on arrival.
+            // docs/design/dog.md sections 4 and 6: at the teeth, the blocking stop holds the
+            // linkage at x_e = g while engagement is not allowed; teeth that fall out of alignment
+            // before they latch push the linkage back onto it. Before the teeth it acts on arrival.
             let link = &mut self.link;
             let allowed = matches!(self.region, Region::Gap(_)) && !link.fast;
             let raised = !link.before_teeth && !allowed;
@@ -808,7 +809,7 @@ impl Running<DogVariables> for DynamicBacklash {
         (v.F_linkage, v.P_loss) = match &self.p.port {
             None => (0.0, damper),
             Some(port) => {
-                // dog.md section 6: the stop's force and the tooth friction, along the
+                // docs/design/dog.md section 6: the stop's force and the tooth friction, along the
                 // engaging direction against engagement (the stop's force as a magnitude,
                 // as in the friction approximation).
                 let friction = self.friction();
