@@ -14,6 +14,7 @@ use std::marker::PhantomData;
 use crate::instance::{Component, Instance, Model};
 use crate::logging::Logger;
 use crate::model_description::DefaultExperiment;
+use crate::variables::ScalarVariable;
 use dog::Dog;
 
 /// The message of the panic that a `panic-test` build provokes (`panicky.rs`): found in a
@@ -29,7 +30,13 @@ pub trait Registered: Sync {
     fn guid(&self) -> &'static str;
     /// Its `modelDescription.xml`.
     fn xml(&self) -> &'static str;
+    /// Its description with an empty guid attribute, which the GUID is the hash of.
+    fn unsigned_xml(&self) -> String;
     fn default_experiment(&self) -> DefaultExperiment;
+    /// Its scalar variables, in value-reference order.
+    fn variables(&self) -> Vec<ScalarVariable<'static>>;
+    /// The name of the scalar variable `vr` (`None` if there is none).
+    fn variable_name(&self, vr: u32) -> Option<String>;
     /// A new instance (`fmi2Instantiate` after its checks).
     fn instantiate(&self, log: Logger) -> Box<dyn Component>;
 }
@@ -47,8 +54,17 @@ impl<M: Model> Registered for Entry<M> {
     fn xml(&self) -> &'static str {
         &M::description().xml
     }
+    fn unsigned_xml(&self) -> String {
+        M::description().unsigned_xml()
+    }
     fn default_experiment(&self) -> DefaultExperiment {
         M::description().info.default_experiment
+    }
+    fn variables(&self) -> Vec<ScalarVariable<'static>> {
+        M::description().table.scalar_variables()
+    }
+    fn variable_name(&self, vr: u32) -> Option<String> {
+        M::description().table.name(vr)
     }
     fn instantiate(&self, log: Logger) -> Box<dyn Component> {
         Box::new(Instance::<M>::new(log))
