@@ -39,6 +39,10 @@ pub trait Registered: Sync {
     fn variable_name(&self, vr: u32) -> Option<String>;
     /// A new instance (`fmi2Instantiate` after its checks).
     fn instantiate(&self, log: Logger) -> Box<dyn Component>;
+
+    // For the packer's documentation page.
+    /// The `description` attribute of its model description: what the model is, in a sentence.
+    fn description(&self) -> &'static str;
 }
 
 /// The registry entry of model `M`.
@@ -68,6 +72,10 @@ impl<M: Model> Registered for Entry<M> {
     }
     fn instantiate(&self, log: Logger) -> Box<dyn Component> {
         Box::new(Instance::<M>::new(log))
+    }
+
+    fn description(&self) -> &'static str {
+        M::description().info.description
     }
 }
 
