@@ -1,9 +1,9 @@
-//! Packs `fmu/Cone.fmu` and `fmu/Dog.fmu`, each with `modelDescription.xml`, the shared library of
-//! each platform built (`binaries/linux64/<Model>.so`, `binaries/win64/<Model>.dll`),
-//! `documentation/index.html` with plots of a run per kind of
-//! configuration and the scenarios of `scenarios/` with their input files, and the reference
-//! result of the default experiment
-//! (`extra/org.fmi-standard.fmi-ls-ref/`, see [`mod@reference`]).
+//! Packs `fmu/<id>.fmu` for every registered model (`clutch_fmu::models::MODELS`: Cone.fmu and
+//! Dog.fmu), each with `modelDescription.xml`, the shared library of each platform built
+//! (`binaries/linux64/<id>.so`, `binaries/win64/<id>.dll`), `documentation/index.html` with the
+//! model's own content (plots of a run per kind of configuration, see [`mod@pages`]) and the
+//! scenarios of `scenarios/` with their input files, and the reference result of the default
+//! experiment (`extra/org.fmi-standard.fmi-ls-ref/`, see [`mod@reference`]).
 //!
 //! It refuses a model whose GUID is no longer the hash of its description ([`check_guid`]),
 //! and a library of another platform, a test build, or one that does not hold the GUID of
@@ -17,6 +17,7 @@
 mod cone_runs;
 mod doc;
 mod dog_runs;
+mod pages;
 mod plot;
 mod reference;
 mod runs;
@@ -26,11 +27,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clutch_fmu::instance::Model;
-use clutch_fmu::model_description::Description;
-use clutch_fmu::models::cone::Cone;
-use clutch_fmu::models::dog::Dog;
-use clutch_fmu::models::{MODELS, PANIC_TEST_MESSAGE};
+use clutch_fmu::models::{MODELS, PANIC_TEST_MESSAGE, Registered};
 use zip::write::SimpleFileOptions;
 
 fn main() -> ExitCode {
@@ -58,8 +55,9 @@ fn run(args: Vec<String>) -> Result<(), String> {
             other => return Err(format!("unknown argument {other}")),
         }
     }
-    check_guid(Cone::description())?;
-    check_guid(Dog::description())?;
+    for model in MODELS {
+        check_guid(model.identifier(), model.guid(), &model.unsigned_xml())?;
+    }
     // One library serves every registered model: each binary holds every GUID.
     let guids: Vec<(&str, &str)> = MODELS.iter().map(|m| (m.identifier(), m.guid())).collect();
     if let Some(dir) = md_dir {
@@ -84,19 +82,10 @@ fn run(args: Vec<String>) -> Result<(), String> {
         binaries.push((platform, bytes));
     }
     std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
-
-    pack::<Cone>(
-        &out,
-        &binaries,
-        include_str!("cone.html"),
-        &cone_runs::plots()?,
-    )?;
-    pack::<Dog>(
-        &out,
-        &binaries,
-        include_str!("dog.html"),
-        &dog_runs::plots()?,
-    )
+    for model in MODELS {
+        pack(model, &out, &binaries)?;
+    }
+    Ok(())
 }
 
 /// An FMI 2.0 platform (FMI 2.0 section 2.3) that `scripts/build` builds for.
@@ -145,18 +134,16 @@ fn platform_library(arg: Option<String>) -> Result<(&'static Platform, PathBuf),
     Ok((known, PathBuf::from(path)))
 }
 
-/// Refuses a model whose GUID, a literal in the library's source, is not the hash of its
-/// description (the interface changed since it was written).
-fn check_guid<V: Default>(d: &Description<V>) -> Result<(), String> {
-    let hash = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, d.unsigned_xml().as_bytes());
+/// Refuses model `id` when its GUID, a literal in the library's source, is not the hash of
+/// its description without it, `unsigned_xml` (the interface changed since it was written).
+fn check_guid(id: &str, guid: &str, unsigned_xml: &str) -> Result<(), String> {
+    let hash = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, unsigned_xml.as_bytes());
     let hash = format!("{{{hash}}}");
-    if d.guid != hash {
+    if guid != hash {
         return Err(format!(
             "the interface of {id} changed: its GUID {guid} is no longer the hash of its \
              description; write guid: \"{hash}\" into its ModelInfo (src/models/), rebuild the \
-             libraries (scripts/build) and refresh modelDescription/",
-            id = d.info.identifier,
-            guid = d.guid,
+             libraries (scripts/build) and refresh modelDescription/"
         ));
     }
     Ok(())
@@ -209,28 +196,37 @@ fn contains(haystack: &[u8], needle: &[u8]) -> bool {
     haystack.windows(needle.len()).any(|w| w == needle)
 }
 
-/// Writes `<out>/<id>.fmu` with the library of each platform in `binaries` and says so.
-fn pack<M: Model>(
+/// Writes `<out>/<id>.fmu` of `model` with the library of each platform in `binaries` and
+/// says so.
+fn pack(
+    model: &dyn Registered,
     out: &Path,
     binaries: &[(&Platform, Vec<u8>)],
-    body: &str,
-    plots: &[(&str, String)],
 ) -> Result<(), String> {
-    let d = M::description();
-    let id = d.info.identifier;
+    let id = model.identifier();
     let scenarios = scenarios::section(id)?;
+    let content = pages::content(model)?;
     let platforms: Vec<(&str, &str)> = binaries.iter().map(|(p, _)| (p.name, p.runs_on)).collect();
-    let html = doc::page(d, body, plots, &scenarios.html, &platforms);
+    let html = doc::page(
+        model,
+        &content.body,
+        &content.plots,
+        &scenarios.html,
+        &platforms,
+    )?;
     let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), d.xml.clone().into_bytes()),
+        (
+            "modelDescription.xml".into(),
+            model.xml().as_bytes().to_vec(),
+        ),
         ("documentation/index.html".into(), html.into_bytes()),
         (
             format!("{}/fmi-ls-manifest.xml", reference::FOLDER),
-            reference::manifest::<M>().into_bytes(),
+            reference::manifest(model).into_bytes(),
         ),
         (
             format!("{}/{}", reference::FOLDER, reference::result_name(id)),
-            reference::default_result::<M>()?.into_bytes(),
+            reference::default_result(model)?.into_bytes(),
         ),
     ];
     let mut packed = Vec::new();
@@ -245,7 +241,7 @@ fn pack<M: Model>(
     println!(
         "packed {} (GUID {}) with {}",
         path.display(),
-        d.guid,
+        model.guid(),
         packed.join(", ")
     );
     Ok(())
@@ -269,8 +265,6 @@ fn write_fmu(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    use clutch_fmu::model_description::ModelInfo;
 
     // Made up, as the check takes any.
     const CONE: &str = "{11111111-397a-5934-8a4c-279997f0992e}";
@@ -328,16 +322,18 @@ mod tests {
 
     #[test]
     fn a_guid_that_is_not_the_content_hash_is_refused() {
-        assert_eq!(check_guid(Cone::description()), Ok(()));
-        assert_eq!(check_guid(Dog::description()), Ok(()));
-        // The Cone with the GUID it would keep after a change to its interface.
-        let info: &'static ModelInfo<_> = Box::leak(Box::new(ModelInfo {
-            guid: CONE,
-            ..*Cone::description().info
-        }));
-        let err = check_guid(&Description::new(info)).unwrap_err();
-        let hash = &Cone::description().guid;
-        for part in ["interface of Cone changed", CONE, hash] {
+        for model in MODELS {
+            let (id, guid, xml) = (model.identifier(), model.guid(), model.unsigned_xml());
+            assert_eq!(check_guid(id, guid, &xml), Ok(()));
+            // A changed interface under the GUID it had.
+            let err = check_guid(id, guid, &xml.replace("</ModelVariables>", "")).unwrap_err();
+            for part in [&format!("interface of {id} changed"), guid] {
+                assert!(err.contains(part), "{part} in {err}");
+            }
+        }
+        let cone = clutch_fmu::models::find("Cone").expect("registered");
+        let err = check_guid("Cone", CONE, &cone.unsigned_xml()).unwrap_err();
+        for part in ["interface of Cone changed", CONE, cone.guid()] {
             assert!(err.contains(part), "{part} in {err}");
         }
     }
