@@ -1,8 +1,9 @@
 //! Deterministic randomized property test of the FMI 2.0 functions: random byte strings from
 //! fixed seeds, each decoded by the call-sequence interpreter of `tests/support/calls.rs`
 //! (shared with the fuzz target `fuzz/fuzz_targets/calls.rs`) into calls on up to three
-//! instances of both models, with the invariants checked after every call (no `fmi2Fatal`,
-//! valid statuses, `t + H` after a successful step, finite outputs, FMU state round trips).
+//! instances of the registered models, with the invariants checked after every call (no
+//! `fmi2Fatal`, valid statuses, `t + H` after a successful step, finite outputs, FMU state
+//! round trips).
 //!
 //! The same seeds give the same sequences on every machine and thread count, so a failure
 //! reproduces; its bytes are printed in hex for a regression test (and replay with the
@@ -163,8 +164,9 @@ fn reproduce(hex: &str) -> calls::Stats {
 }
 
 // Byte strings, operation by operation (see the encoding in tests/support/calls.rs):
-//   Instantiate Cone:      00 | name 04, type 02 (co-simulation), model 00 (Cone), GUID 04,
-//                          resources 04, logger 00 (none), callbacks 01, visible 00,
+//   Instantiate Cone:      00 | name 04, type 02 (co-simulation), model 00 (MODELS[0], the
+//                          Cone; 01 is MODELS[1], the Dog: `reproducers_pick_their_models`),
+//                          GUID 04, resources 04, logger 00 (none), callbacks 01, visible 00,
 //                          loggingOn 01 (off)
 //   Initialize:            06 | instance 00, reset 00, tolerance 02 (none), start 02 (0),
 //                          stop 01 (none), 01 change: settable 00 + index (u16), value ...
@@ -274,6 +276,20 @@ fn finding_forged_state_makes_do_step_fatal() {
     assert_eq!(
         (stats.deserialized, stats.steps, stats.refused_steps),
         (0, 0, 1)
+    );
+}
+
+/// The reproducers above name their model by its index in `clutch_fmu::models::MODELS` (the
+/// byte after the type): 00 the Cone, 01 the Dog. A model registered after them leaves these
+/// bytes as they are.
+#[test]
+fn reproducers_pick_their_models() {
+    use clutch_fmu::models::MODELS;
+    let identifiers: Vec<&str> = MODELS.iter().map(|m| m.identifier()).collect();
+    assert_eq!(
+        identifiers[..2],
+        ["Cone", "Dog"],
+        "the models the reproducers were found on"
     );
 }
 

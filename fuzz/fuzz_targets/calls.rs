@@ -1,6 +1,6 @@
 //! Fuzz target: random call sequences and arguments over the exported FMI 2.0 functions of
-//! both models, decoded and checked by the interpreter shared with the stable property test
-//! (`tests/support/calls.rs`). Run with `scripts/fuzz [SECONDS]`.
+//! every registered model, decoded and checked by the interpreter shared with the stable
+//! property test (`tests/support/calls.rs`). Run with `scripts/fuzz [SECONDS]`.
 
 #![no_main]
 

@@ -3,7 +3,7 @@
 //! on stable (`tests/call_sequences.rs`).
 //!
 //! [`run`] decodes a byte string into a sequence of operations on up to three live instances
-//! of either model and performs them through the `extern "C"` functions of
+//! of any registered model and performs them through the `extern "C"` functions of
 //! `clutch_fmu::fmi::api`, called in process. The caller's side stays sound whatever the
 //! bytes: only live instance and FMU state handles (or NULL) are passed, every buffer really
 //! has the length passed (NULL with a nonzero length is the one exception, on purpose), and
@@ -13,7 +13,8 @@
 //! - no function returns `fmi2Fatal` (nothing an importer passes may provoke a panic inside
 //!   the FMU) or `fmi2Pending` (steps are synchronous), and every status is an `fmi2Status`;
 //! - `fmi2Instantiate` succeeds exactly when the name is a non-empty UTF-8 string, the type is
-//!   co-simulation, the GUID is one of the two models' and the callback structure is given;
+//!   co-simulation, the GUID is one of the registered models' (`clutch_fmu::models::MODELS`)
+//!   and the callback structure is given;
 //! - a successful `fmi2DoStep` had a finite `t` and a positive finite `H`; afterwards
 //!   `fmi2GetRealStatus(fmi2LastSuccessfulTime)` is exactly `t + H`, and every output reads
 //!   back with `fmi2OK`, the Real ones finite;
@@ -31,8 +32,9 @@
 //! - an instance: one byte, `b % 16 == 15` is NULL, else slot `b % 3` (the next live slot if
 //!   that one is empty, NULL if none is live);
 //! - `fmi2Instantiate`: the instance name (valid, NULL, empty, raw input bytes, printf
-//!   directives), the type, the model (one bit), the GUID (right, NULL, empty, one character
-//!   changed or cut short, the other model's upper-cased), the resource location, the logger
+//!   directives), the type, the model (one byte, an index into `MODELS` modulo its length:
+//!   with two models its lowest bit), the GUID (right, NULL, empty, one character changed or
+//!   cut short, the next registered model's upper-cased), the resource location, the logger
 //!   (NULL or fmi-sys's `callback_logger_handler`), the callback structure (rarely NULL),
 //!   `visible` and `loggingOn`; the new instance goes to a free slot, or replaces one;
 //! - a value reference: one selector byte (an unknown one, any one, or one of the base type
@@ -47,7 +49,7 @@
 //!   the step size mostly in (0, 0.05] s, sometimes 0.25 s or 1 s, zero, negative, NaN,
 //!   infinite, subnormal, tiny or huge (see [`Avoid::huge_steps`]);
 //! - FMU states: up to [`MAX_STATES`] live states and [`MAX_BUFFERS`] serialized buffers are
-//!   kept; states are passed to any instance (of the other model too), buffers are passed
+//!   kept; states are passed to any instance (of another model too), buffers are passed
 //!   unmodified, with bytes overwritten, truncated, extended, or "forged" (payload bytes, the
 //!   life-cycle state among them (see [`Avoid::forged_life_cycle`]), overwritten and the
 //!   CRC-32 recomputed, so that the content checks are reached), or raw input bytes are
@@ -69,9 +71,7 @@ use std::ptr;
 use std::sync::OnceLock;
 
 use clutch_fmu::fmi::api;
-use clutch_fmu::instance::Model;
-use clutch_fmu::models::cone::Cone;
-use clutch_fmu::models::dog::Dog;
+use clutch_fmu::models::{MODELS, Registered};
 use clutch_fmu::variables::{BaseType, Causality, Kind, Value};
 use fmi_sys::fmi2::logger::callback_logger_handler;
 use fmi_sys::fmi2::*;
@@ -195,10 +195,25 @@ pub fn run_avoiding(data: &[u8], avoid: Avoid) -> Stats {
 // ---------------------------------------------------------------------------------------------
 // The models' variables
 
+/// A model of the library: an index into [`MODELS`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Which {
-    Cone,
-    Dog,
+struct Which(usize);
+
+impl Which {
+    /// The first registered model: the one assumed where no live instance tells.
+    const FIRST: Which = Which(0);
+
+    fn model(self) -> &'static dyn Registered {
+        MODELS[self.0]
+    }
+
+    /// The model whose GUID is `guid`.
+    fn with_guid(guid: &CStr) -> Option<Which> {
+        MODELS
+            .iter()
+            .position(|m| m.guid().as_bytes() == guid.to_bytes())
+            .map(Which)
+    }
 }
 
 struct Var {
@@ -234,17 +249,16 @@ fn type_index(base: BaseType) -> Option<usize> {
 }
 
 impl Info {
-    fn of<M: Model>() -> Info {
-        let description = M::description();
+    fn of(model: &dyn Registered) -> Info {
         let mut info = Info {
-            guid: CString::new(description.guid.as_str()).expect("GUID without NUL"),
+            guid: CString::new(model.guid()).expect("GUID without NUL"),
             vars: Vec::new(),
             by_type: Default::default(),
             outputs: Default::default(),
             settable: Vec::new(),
             switches: Vec::new(),
         };
-        for sv in description.table.scalar_variables() {
+        for sv in model.variables() {
             let range = match sv.meta.kind {
                 Kind::Integer { min, max } => Some((min.unwrap_or(-3), max.unwrap_or(3))),
                 Kind::Enumeration(e) => Some((1, i32::try_from(e.items.len()).expect("items"))),
@@ -281,12 +295,8 @@ impl Info {
 }
 
 fn info(which: Which) -> &'static Info {
-    static CONE: OnceLock<Info> = OnceLock::new();
-    static DOG: OnceLock<Info> = OnceLock::new();
-    match which {
-        Which::Cone => CONE.get_or_init(Info::of::<Cone>),
-        Which::Dog => DOG.get_or_init(Info::of::<Dog>),
-    }
+    static INFOS: OnceLock<Vec<Info>> = OnceLock::new();
+    &INFOS.get_or_init(|| MODELS.iter().map(|&m| Info::of(m)).collect())[which.0]
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -636,7 +646,7 @@ impl<'a> Interpreter<'a> {
 
     /// A value reference for a call on `base` values of model `which`.
     fn value_reference(&mut self, which: Option<Which>, base: BaseType) -> u32 {
-        let m = info(which.unwrap_or(Which::Cone));
+        let m = info(which.unwrap_or(Which::FIRST));
         let sel = self.bytes.u8() % 16;
         let k = self.bytes.u16();
         match (sel, type_index(base)) {
@@ -738,11 +748,7 @@ impl<'a> Interpreter<'a> {
             }
             _ => (fmi2Type_fmi2CoSimulation, true),
         };
-        let which = if self.bytes.bit() {
-            Which::Dog
-        } else {
-            Which::Cone
-        };
+        let which = Which(self.bytes.below(MODELS.len()));
         let (guid, guid_valid): (Option<CString>, bool) = match self.bytes.u8() % 16 {
             0 => (None, false),
             1 => (Some(CString::default()), false),
@@ -758,21 +764,18 @@ impl<'a> Interpreter<'a> {
                 (Some(CString::new(g).expect("no NUL")), false)
             }
             3 => {
-                let other = info(if which == Which::Cone {
-                    Which::Dog
-                } else {
-                    Which::Cone
-                });
+                // The next registered model's (with one model, its own).
+                let other = info(Which((which.0 + 1) % MODELS.len()));
                 let upper = other.guid.to_str().expect("ASCII").to_uppercase();
                 let valid = upper == other.guid.to_str().expect("ASCII");
                 (Some(CString::new(upper).expect("no NUL")), valid)
             }
             _ => (Some(info(which).guid.clone()), true),
         };
-        let which = match guid.as_deref() {
-            Some(g) if g == info(Which::Dog).guid.as_c_str() => Which::Dog,
-            _ => Which::Cone,
-        };
+        let which = guid
+            .as_deref()
+            .and_then(Which::with_guid)
+            .unwrap_or(Which::FIRST);
         let resources: Option<&CStr> = match self.bytes.u8() % 5 {
             0 => None,
             1 => Some(c"file:///tmp/clutch%20fmu/resources/"),
@@ -963,7 +966,7 @@ impl<'a> Interpreter<'a> {
         // SAFETY: a live instance or NULL.
         let s = unsafe { api::fmi2EnterInitializationMode(c) };
         self.check("fmi2EnterInitializationMode", s);
-        let m = info(which.unwrap_or(Which::Cone));
+        let m = info(which.unwrap_or(Which::FIRST));
         for _ in 0..self.bytes.below(6) {
             let vr = if self.bytes.bit() && !m.switches.is_empty() {
                 m.switches[self.bytes.index(m.switches.len())]
@@ -1000,7 +1003,7 @@ impl<'a> Interpreter<'a> {
                 self.note(|| {
                     format!(
                         "fmi2SetReal({c:?}, {vr} {}, {x:e})",
-                        Self::name(which.unwrap_or(Which::Cone), vr)
+                        Self::name(which.unwrap_or(Which::FIRST), vr)
                     )
                 });
                 // SAFETY: one-element arrays.
@@ -1018,7 +1021,7 @@ impl<'a> Interpreter<'a> {
                 self.note(|| {
                     format!(
                         "fmi2SetInteger({c:?}, {vr} {}, {x})",
-                        Self::name(which.unwrap_or(Which::Cone), vr)
+                        Self::name(which.unwrap_or(Which::FIRST), vr)
                     )
                 });
                 // SAFETY: one-element arrays.
@@ -1029,7 +1032,7 @@ impl<'a> Interpreter<'a> {
                 self.note(|| {
                     format!(
                         "fmi2SetBoolean({c:?}, {vr} {}, {x})",
-                        Self::name(which.unwrap_or(Which::Cone), vr)
+                        Self::name(which.unwrap_or(Which::FIRST), vr)
                     )
                 });
                 // SAFETY: one-element arrays.
@@ -1151,11 +1154,7 @@ impl<'a> Interpreter<'a> {
     }
 
     fn name(which: Which, vr: u32) -> String {
-        match which {
-            Which::Cone => Cone::description().table.name(vr),
-            Which::Dog => Dog::description().table.name(vr),
-        }
-        .unwrap_or_default()
+        which.model().variable_name(vr).unwrap_or_default()
     }
 
     /// Up to 16 steps at the right communication points, with input changes between some.
@@ -1170,7 +1169,7 @@ impl<'a> Interpreter<'a> {
         };
         for _ in 0..n {
             if self.bytes.below(4) == 0 {
-                let m = info(which.unwrap_or(Which::Cone));
+                let m = info(which.unwrap_or(Which::FIRST));
                 let vr = m.settable[self.bytes.index(m.settable.len())];
                 self.set_one(c, slot, vr);
             }
@@ -1324,7 +1323,7 @@ impl<'a> Interpreter<'a> {
     /// Every variable of every type, in one call per type (reading in any state).
     fn read_everything(&mut self) {
         let (c, slot) = self.pick();
-        let m = info(self.which(slot).unwrap_or(Which::Cone));
+        let m = info(self.which(slot).unwrap_or(Which::FIRST));
         let mut reals = vec![0.0; m.by_type[0].len()];
         // SAFETY: arrays of the length passed.
         let s =
@@ -1822,7 +1821,7 @@ impl<'a> Interpreter<'a> {
                 api::fmi2Instantiate(
                     c"fuzz-cleanup".as_ptr(),
                     fmi2Type_fmi2CoSimulation,
-                    info(Which::Cone).guid.as_ptr(),
+                    info(Which::FIRST).guid.as_ptr(),
                     ptr::null(),
                     &*callbacks,
                     0,
@@ -1833,7 +1832,7 @@ impl<'a> Interpreter<'a> {
             assert!(!c.is_null(), "fmi2Instantiate with valid arguments");
             self.live[0] = Some(Live {
                 c,
-                which: Which::Cone,
+                which: Which::FIRST,
                 stop: Some(None),
                 _callbacks: callbacks,
             });
