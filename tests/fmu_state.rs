@@ -508,8 +508,8 @@ fn no_forged_state_reaches_fmi2_fatal() {
     for config in CONFIGS {
         let original = forged::serialized(config);
         let (mut restored, mut rejected) = (0, 0);
-        let mut fmu = Fmu::new(config.which, ERRORS.target);
-        for at in forged::payload(config.which, &original) {
+        let mut fmu = Fmu::new(config.model, ERRORS.target);
+        for at in forged::payload(config.model, &original) {
             for value in [11, 12, 0x80, 0xFF] {
                 if original[at] == value {
                     continue;
@@ -533,7 +533,7 @@ fn no_forged_state_reaches_fmi2_fatal() {
                     }
                     Outcome::Fatal(call) => {
                         fatal.push(format!("{}: byte {at} = {value:#x}: {call}", config.name));
-                        fmu = Fmu::new(config.which, ERRORS.target);
+                        fmu = Fmu::new(config.model, ERRORS.target);
                     }
                 }
             }

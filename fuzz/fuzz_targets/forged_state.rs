@@ -1,9 +1,9 @@
 //! Fuzz target: forged serialized FMU states with a valid checksum. Real states of several
-//! configurations of both models (`tests/support/forged.rs`, shared with the deterministic test
-//! in `tests/fmu_state.rs`) have payload bytes overwritten as the input says, the CRC-32
-//! recomputed, and go through `fmi2DeSerializeFMUstate`, `fmi2SetFMUstate`, a few
-//! `fmi2DoStep` and every output read. Any call returning `fmi2Fatal` (a panic inside the FMU)
-//! is a finding. Run with `scripts/fuzz [SECONDS]`.
+//! configurations of the Cone and the Dog (`tests/support/forged.rs`, shared with the
+//! deterministic test in `tests/fmu_state.rs`) have payload bytes overwritten as the input
+//! says, the CRC-32 recomputed, and go through `fmi2DeSerializeFMUstate`, `fmi2SetFMUstate`, a
+//! few `fmi2DoStep` and every output read. Any call returning `fmi2Fatal` (a panic inside the
+//! FMU) is a finding. Run with `scripts/fuzz [SECONDS]`.
 //!
 //! Input: the first byte picks the configuration (modulo their number); each following three
 //! bytes are one edit, a payload position (u16, little endian, modulo the payload's length)
@@ -36,13 +36,13 @@ fuzz_target!(|data: &[u8]| {
     let i = usize::from(pick) % CONFIGS.len();
     let config = &CONFIGS[i];
     let mut bytes = originals()[i].clone();
-    let payload = forged::payload(config.which, &bytes);
+    let payload = forged::payload(config.model, &bytes);
     for edit in edits.chunks_exact(3).take(MAX_EDITS) {
         let at = usize::from(u16::from_le_bytes([edit[0], edit[1]])) % payload.len();
         bytes[payload.start + at] = edit[2];
     }
     forged::recompute_crc(&mut bytes);
-    let fmu = Fmu::new(config.which, "forged");
+    let fmu = Fmu::new(config.model, "forged");
     if let Outcome::Fatal(call) = forged::exercise(&fmu, &bytes) {
         panic!("{}: {call} returned fmi2Fatal", config.name);
     }

@@ -1,6 +1,6 @@
 //! Forged FMU states, shared by the deterministic test (`tests/fmu_state.rs`, the reviewer's
 //! measurement of issue 14) and the fuzz target `fuzz/fuzz_targets/forged_state.rs`: real
-//! serialized states of several configurations of both models, taken through the exported
+//! serialized states of several configurations of the Cone and the Dog, taken through the exported
 //! functions called in process, payload bytes overwritten with the CRC-32 recomputed (so that
 //! the content checks are reached), then restored and run a little. A call that returns
 //! `fmi2Fatal` (a panic caught at the boundary) is a finding.
@@ -14,9 +14,7 @@ use std::ptr;
 use std::sync::OnceLock;
 
 use clutch_fmu::fmi::api;
-use clutch_fmu::instance::Model;
-use clutch_fmu::models::cone::Cone;
-use clutch_fmu::models::dog::Dog;
+use clutch_fmu::models::{MODELS, Registered};
 use clutch_fmu::variables::{BaseType, Causality};
 use fmi_sys::fmi2::logger::callback_logger_handler;
 use fmi_sys::fmi2::*;
@@ -29,14 +27,9 @@ const H: f64 = 1e-3;
 /// Steps made on a restored state.
 const STEPS: usize = 3;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Which {
-    Cone,
-    Dog,
-}
-
 /// What the calls need of a model.
 pub struct Info {
+    identifier: &'static str,
     pub guid: String,
     vrs: HashMap<String, u32>,
     /// Outputs by base type: Real, Integer, Boolean.
@@ -44,11 +37,10 @@ pub struct Info {
 }
 
 impl Info {
-    fn of<M: Model>() -> Info {
-        let d = M::description();
+    fn of(model: &dyn Registered) -> Info {
+        let variables = model.variables();
         let outputs = |base: BaseType| {
-            d.table
-                .scalar_variables()
+            variables
                 .iter()
                 .filter(|s| {
                     s.meta.causality == Causality::Output && s.meta.kind.base_type() == base
@@ -57,8 +49,12 @@ impl Info {
                 .collect()
         };
         Info {
-            guid: d.guid.clone(),
-            vrs: d.table.value_references(),
+            identifier: model.identifier(),
+            guid: model.guid().to_owned(),
+            vrs: variables
+                .iter()
+                .map(|s| (s.name.clone(), s.value_reference))
+                .collect(),
             outputs: [
                 outputs(BaseType::Real),
                 outputs(BaseType::Integer),
@@ -68,28 +64,30 @@ impl Info {
     }
 }
 
-pub fn info(which: Which) -> &'static Info {
-    static CONE: OnceLock<Info> = OnceLock::new();
-    static DOG: OnceLock<Info> = OnceLock::new();
-    match which {
-        Which::Cone => CONE.get_or_init(Info::of::<Cone>),
-        Which::Dog => DOG.get_or_init(Info::of::<Dog>),
-    }
+/// The registered model with modelIdentifier `model`.
+pub fn info(model: &str) -> &'static Info {
+    static INFOS: OnceLock<Vec<Info>> = OnceLock::new();
+    INFOS
+        .get_or_init(|| MODELS.iter().map(|&m| Info::of(m)).collect())
+        .iter()
+        .find(|i| i.identifier == model)
+        .unwrap_or_else(|| panic!("no registered model {model}"))
 }
 
 /// One co-simulation instance logging through fmi-sys's handler (to the `log` crate, under
 /// the instance name), freed on drop.
 pub struct Fmu {
     pub c: fmi2Component,
-    pub which: Which,
+    /// The modelIdentifier.
+    pub model: &'static str,
     _name: CString,
     _callbacks: Box<fmi2CallbackFunctions>,
 }
 
 impl Fmu {
-    pub fn new(which: Which, name: &str) -> Fmu {
+    pub fn new(model: &'static str, name: &str) -> Fmu {
         let name = CString::new(name).expect("a name without NUL");
-        let guid = CString::new(info(which).guid.as_str()).expect("a GUID without NUL");
+        let guid = CString::new(info(model).guid.as_str()).expect("a GUID without NUL");
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(callback_logger_handler),
             allocateMemory: None,
@@ -112,7 +110,7 @@ impl Fmu {
         assert!(!c.is_null(), "fmi2Instantiate");
         Fmu {
             c,
-            which,
+            model,
             _name: name,
             _callbacks: callbacks,
         }
@@ -126,11 +124,11 @@ impl Drop for Fmu {
     }
 }
 
-/// A configuration: the model, parameter and input values by name, and the steps of 1 ms
-/// made before the state is taken.
+/// A configuration: the model (its modelIdentifier), parameter and input values by name, and
+/// the steps of 1 ms made before the state is taken.
 pub struct Config {
     pub name: &'static str,
-    pub which: Which,
+    pub model: &'static str,
     pub ints: &'static [(&'static str, i32)],
     pub bools: &'static [(&'static str, bool)],
     pub reals: &'static [(&'static str, f64)],
@@ -142,7 +140,7 @@ pub struct Config {
 pub const CONFIGS: &[Config] = &[
     Config {
         name: "Cone, fixed friction",
-        which: Which::Cone,
+        model: "Cone",
         ints: &[],
         bools: &[],
         reals: &[("tau_B", 20.0)],
@@ -150,7 +148,7 @@ pub const CONFIGS: &[Config] = &[
     },
     Config {
         name: "Cone, TemperatureVelocityDependent (2-D table)",
-        which: Which::Cone,
+        model: "Cone",
         ints: &[("friction_model", 4)],
         bools: &[],
         reals: &[("mu_static", 0.45), ("thermal_mass", 5.0)],
@@ -158,7 +156,7 @@ pub const CONFIGS: &[Config] = &[
     },
     Config {
         name: "Cone, conserving port",
-        which: Which::Cone,
+        model: "Cone",
         ints: &[("shift_linkage_model", 2)],
         bools: &[],
         reals: &[("F_S", 200.0)],
@@ -166,7 +164,7 @@ pub const CONFIGS: &[Config] = &[
     },
     Config {
         name: "Dog, TwoMode",
-        which: Which::Dog,
+        model: "Dog",
         ints: &[],
         bools: &[],
         reals: &[("w_H_start", 90.0), ("tau_H", 2.0)],
@@ -174,7 +172,7 @@ pub const CONFIGS: &[Config] = &[
     },
     Config {
         name: "Dog, FrictionClutchApproximation, thermal, conserving port",
-        which: Which::Dog,
+        model: "Dog",
         ints: &[("torque_transmission_model", 2), ("shift_linkage_model", 2)],
         bools: &[("has_thermal_port", true)],
         reals: &[
@@ -187,7 +185,7 @@ pub const CONFIGS: &[Config] = &[
     },
     Config {
         name: "Dog, DynamicWithBacklash, conserving port",
-        which: Which::Dog,
+        model: "Dog",
         ints: &[("torque_transmission_model", 3), ("shift_linkage_model", 2)],
         bools: &[],
         reals: &[
@@ -202,7 +200,7 @@ pub const CONFIGS: &[Config] = &[
     },
     Config {
         name: "Dog, DynamicModal",
-        which: Which::Dog,
+        model: "Dog",
         ints: &[("torque_transmission_model", 4)],
         bools: &[],
         reals: &[("w_H_start", 90.0), ("tau_H", 2.0), ("F_S", 100.0)],
@@ -212,8 +210,8 @@ pub const CONFIGS: &[Config] = &[
 
 /// The serialized state of an instance of `config` after its steps.
 pub fn serialized(config: &Config) -> Vec<u8> {
-    let vr = &info(config.which).vrs;
-    let fmu = Fmu::new(config.which, "forged-source");
+    let vr = &info(config.model).vrs;
+    let fmu = Fmu::new(config.model, "forged-source");
     let name = config.name;
     // SAFETY: a live instance, arrays of the lengths passed.
     unsafe {
@@ -246,11 +244,11 @@ pub fn serialized(config: &Config) -> Vec<u8> {
     }
 }
 
-/// Where the payload lies in a serialized state of `which` (the layout of
+/// Where the payload lies in a serialized state of `model` (the layout of
 /// `clutch_fmu::instance::snapshot`: magic, format version, GUID length, GUID, payload length,
 /// payload, CRC-32).
-pub fn payload(which: Which, bytes: &[u8]) -> Range<usize> {
-    8 + 4 + 2 + info(which).guid.len() + 8..bytes.len() - 4
+pub fn payload(model: &str, bytes: &[u8]) -> Range<usize> {
+    8 + 4 + 2 + info(model).guid.len() + 8..bytes.len() - 4
 }
 
 /// Makes the CRC-32 at the end consistent with the bytes before it again.
@@ -286,7 +284,7 @@ fn run(fmu: &Fmu, bytes: &[u8]) -> Result<bool, &'static str> {
     let check = |s: fmi2Status, call: &'static str| if s == FATAL { Err(call) } else { Ok(s) };
     let bytes: Vec<fmi2Byte> = bytes.iter().map(|&b| b as fmi2Byte).collect();
     let c = fmu.c;
-    let [reals, ints, bools] = &info(fmu.which).outputs;
+    let [reals, ints, bools] = &info(fmu.model).outputs;
     let mut state: fmi2FMUstate = ptr::null_mut();
     // SAFETY: a live instance; buffers of the lengths passed; `state` is freed below.
     unsafe {
