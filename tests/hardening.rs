@@ -1,4 +1,5 @@
-//! Hardening tests against the real shared library, for both models (Cone and Dog):
+//! Hardening tests against the real shared library, for every registered model
+//! (`clutch_fmu::models::MODELS`; the variables each test needs are found in the model's own):
 //!
 //! - every exported function that takes an instance, called in every life-cycle state that
 //!   can be reached through the C API, checked against the FMI 2.0 co-simulation table of
@@ -8,7 +9,7 @@
 //!   invalid UTF-8 bytes, 100 kB long, with and without a logger callback;
 //! - extreme values (NaN, infinities, huge, tiny, zero, negative) for every parameter and
 //!   input, through initialization and 20 steps;
-//! - 20 instances of both models interleaved in one thread and one per thread, bit-identical
+//! - ten instances of each model interleaved in one thread and one per thread, bit-identical
 //!   to each run done alone.
 //!
 //! Nothing here may return `fmi2Fatal` or crash; every `fmi2Error` comes with a logged error
@@ -24,9 +25,7 @@ use std::ffi::{CStr, CString, c_void};
 use std::ptr;
 use std::time::Instant;
 
-use clutch_fmu::instance::Model;
-use clutch_fmu::models::cone::Cone;
-use clutch_fmu::models::dog::Dog;
+use clutch_fmu::models::{MODELS, Registered};
 use clutch_fmu::variables::{BaseType, Causality, ScalarVariable, Value, Variability};
 use common::*;
 use fmi_sys::fmi2::*;
@@ -35,42 +34,78 @@ const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 const H: f64 = 1e-3;
 
 // ---------------------------------------------------------------------------------------------
-// The two models
+// The models
 
-/// What the tests need to know of a model.
+/// What the tests need to know of a registered model: its variables, and the few that the
+/// calls take as examples, found by causality and type.
 struct ModelInfo {
-    label: &'static str,
+    /// The modelIdentifier in lower case, in instance names.
+    label: String,
     guid: CString,
     vrs: HashMap<String, u32>,
     /// Number of value references (valid ones are `0..count`).
     count: u32,
     scalars: Vec<ScalarVariable<'static>>,
-    /// A Real input (settable in every settable state), its start value 0.
-    input: &'static str,
-    /// A Real output.
-    output: &'static str,
-    /// A parameter value that makes fmi2ExitInitializationMode fail.
-    invalid: (&'static str, f64),
+    /// The first Real input whose start value is 0 (settable in every settable state).
+    input: u32,
+    /// The first Real output.
+    output: u32,
+    /// The first Integer output.
+    int_output: u32,
+    /// The first Boolean output.
+    bool_output: u32,
+    /// The first fixed parameter of base type Integer (an enumeration, say).
+    int_parameter: u32,
+    /// The first fixed Boolean parameter.
+    bool_parameter: u32,
 }
 
 impl ModelInfo {
-    fn of<M: Model>(
-        label: &'static str,
-        input: &'static str,
-        output: &'static str,
-        invalid: (&'static str, f64),
-    ) -> ModelInfo {
-        let d = M::description();
+    fn of(model: &dyn Registered) -> ModelInfo {
+        let id = model.identifier();
+        let scalars = model.variables();
+        let first = |what: &str, f: &dyn Fn(&ScalarVariable) -> bool| {
+            scalars
+                .iter()
+                .find(|s| f(s))
+                .unwrap_or_else(|| panic!("{id} has no {what}"))
+                .value_reference
+        };
+        let is = |s: &ScalarVariable, causality: Causality, base: BaseType| {
+            s.meta.causality == causality && s.meta.kind.base_type() == base
+        };
+        let fixed = |s: &ScalarVariable, base: BaseType| {
+            is(s, Causality::Parameter, base) && s.meta.variability == Variability::Fixed
+        };
         ModelInfo {
-            label,
-            guid: CString::new(d.guid.as_str()).expect("GUID without NUL"),
-            vrs: d.table.value_references(),
-            count: u32::try_from(d.table.len()).expect("fewer than 2^32 variables"),
-            scalars: d.table.scalar_variables(),
-            input,
-            output,
-            invalid,
+            label: id.to_lowercase(),
+            guid: CString::new(model.guid()).expect("GUID without NUL"),
+            vrs: scalars
+                .iter()
+                .map(|s| (s.name.clone(), s.value_reference))
+                .collect(),
+            count: u32::try_from(scalars.len()).expect("fewer than 2^32 variables"),
+            input: first("Real input starting at 0", &|s| {
+                is(s, Causality::Input, BaseType::Real) && s.start == Value::Real(0.0)
+            }),
+            output: first("Real output", &|s| is(s, Causality::Output, BaseType::Real)),
+            int_output: first("Integer output", &|s| {
+                is(s, Causality::Output, BaseType::Integer)
+            }),
+            bool_output: first("Boolean output", &|s| {
+                is(s, Causality::Output, BaseType::Boolean)
+            }),
+            int_parameter: first("fixed Integer parameter", &|s| fixed(s, BaseType::Integer)),
+            bool_parameter: first("fixed Boolean parameter", &|s| fixed(s, BaseType::Boolean)),
+            scalars,
         }
+    }
+
+    /// The registered model `identifier`, for the tests of one model's values.
+    fn named(identifier: &str) -> ModelInfo {
+        let model = clutch_fmu::models::find(identifier)
+            .unwrap_or_else(|| panic!("no registered model {identifier}"));
+        ModelInfo::of(model)
     }
 
     fn vr(&self, name: &str) -> u32 {
@@ -88,19 +123,18 @@ impl ModelInfo {
             .map(|s| s.value_reference)
             .collect()
     }
+
+    /// The Real parameters, in value-reference order.
+    fn real_parameters(&self) -> impl Iterator<Item = &ScalarVariable<'static>> {
+        self.scalars.iter().filter(|s| {
+            s.meta.causality == Causality::Parameter && s.meta.kind.base_type() == BaseType::Real
+        })
+    }
 }
 
-fn cone() -> ModelInfo {
-    // mu_static below mu_kinetic (0.3) fails initialization.
-    ModelInfo::of::<Cone>("cone", "tau_B", "w_B", ("mu_static", 0.1))
-}
-
-fn dog() -> ModelInfo {
-    ModelInfo::of::<Dog>("dog", "tau_R", "w_R", ("J_R", 0.0))
-}
-
-fn models() -> [ModelInfo; 2] {
-    [cone(), dog()]
+/// Every registered model, in the registry's order.
+fn models() -> Vec<ModelInfo> {
+    MODELS.iter().map(|&m| ModelInfo::of(m)).collect()
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -594,6 +628,9 @@ impl Drop for Donor {
 
 /// A fresh instance brought to `state`, and the FMU's time there.
 fn instance_in(m: &ModelInfo, name: &str, state: St) -> (Inst, f64) {
+    if state == St::Error {
+        return (in_error(m, name), 0.0);
+    }
     let inst = Inst::new(m, name);
     let mut t = 0.0;
     match state {
@@ -610,15 +647,29 @@ fn instance_in(m: &ModelInfo, name: &str, state: St) -> (Inst, f64) {
                 assert_eq!(inst.terminate(), OK);
             }
         }
-        St::Error => {
-            let (name, value) = m.invalid;
-            assert_eq!(inst.set(m.vr(name), Value::Real(value)), OK);
-            assert_eq!(inst.setup(), OK);
-            assert_eq!(inst.enter(), OK);
-            assert_eq!(inst.exit(), ERROR, "{}: {name} = {value}", m.label);
-        }
+        St::Error => unreachable!("in_error"),
     }
     (inst, t)
+}
+
+/// A fresh instance in the Error state: fmi2ExitInitializationMode refused an invalid
+/// parameter, the first Real parameter that it refuses as NaN (it checks the parameters the
+/// configuration uses, docs/design/interface.md "Both FMUs"; the first one is an inertia).
+fn in_error(m: &ModelInfo, name: &str) -> Inst {
+    for p in m.real_parameters() {
+        let inst = Inst::new(m, name);
+        assert_eq!(inst.set(p.value_reference, Value::Real(f64::NAN)), OK);
+        assert_eq!(inst.setup(), OK);
+        assert_eq!(inst.enter(), OK);
+        match inst.exit() {
+            ERROR => return inst,
+            s => assert_ne!(s, FATAL, "{name}: {} = NaN: {:?}", p.name, inst.texts()),
+        }
+    }
+    panic!(
+        "{}: fmi2ExitInitializationMode accepts NaN for every Real parameter",
+        m.label
+    )
 }
 
 /// Calls `f` on `c` with valid arguments for an instance of `m` in state `st` at time `t`;
@@ -636,7 +687,7 @@ unsafe fn invoke(
     st: St,
 ) -> Option<fmi2Status> {
     let lib = lib();
-    let (input, output) = (m.vr(m.input), m.vr(m.output));
+    let (input, output) = (m.input, m.output);
     let before_init = matches!(st, St::Instantiated | St::InitializationMode);
     let mut x = [0.0; 4];
     // SAFETY: the caller's contract; every buffer holds the length passed.
@@ -661,12 +712,12 @@ unsafe fn invoke(
                 lib.fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }
             Fun::GetInteger => {
-                let vrs = [m.vr("mode"), m.vr("initial_state")];
+                let vrs = [m.int_output, m.int_parameter];
                 let mut out = [0; 2];
                 lib.fmi2GetInteger(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }
             Fun::GetBoolean => {
-                let vrs = [m.vr("locked"), m.vr("enable_hard_stop")];
+                let vrs = [m.bool_output, m.bool_parameter];
                 let mut out = [0; 2];
                 lib.fmi2GetBoolean(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
             }
@@ -678,13 +729,13 @@ unsafe fn invoke(
             }
             Fun::SetReal => lib.fmi2SetReal(c, &input, 1, &0.0),
             Fun::SetInteger => {
-                // Integer variables are fixed parameters: settable before initialization.
+                // A fixed parameter: settable before initialization.
                 let n = usize::from(before_init);
-                lib.fmi2SetInteger(c, &m.vr("initial_state"), n, &1)
+                lib.fmi2SetInteger(c, &m.int_parameter, n, &1)
             }
             Fun::SetBoolean => {
                 let n = usize::from(before_init);
-                lib.fmi2SetBoolean(c, &m.vr("enable_hard_stop"), n, &1)
+                lib.fmi2SetBoolean(c, &m.bool_parameter, n, &1)
             }
             Fun::SetString => {
                 let v: [fmi2String; 1] = [c"x".as_ptr()];
@@ -868,17 +919,17 @@ fn every_function_in_every_state() {
         }
     }
     // 36 functions called once, the 5 status functions with each of the 4 status kinds; in 5
-    // states; for 2 models.
+    // states; for every model.
     let per_state = (FUNS.len() - 5) + 5 * STATUS_KINDS.len();
     println!(
         "every_function_in_every_state: {calls} calls ({per_state} per model and state, \
-         {} states, 2 models) in {:.2?}: {by_outcome:?}",
+         {} states, {} models) in {:.2?}: {by_outcome:?}",
         REACHABLE.len(),
+        MODELS.len(),
         started.elapsed()
     );
     assert_eq!(per_state, 56);
-    assert_eq!(calls, 2 * REACHABLE.len() * per_state);
-    assert_eq!(calls, 560);
+    assert_eq!(calls, MODELS.len() * REACHABLE.len() * per_state);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -985,10 +1036,10 @@ fn null_and_bad_arguments_for_every_pointer_argument() {
             let buf: *mut c_void = ptr::from_mut(&mut short).cast();
             // A value reference of the function's type where one exists (String: none).
             let good = match a.base() {
-                BaseType::Real => m.vr(m.input),
-                BaseType::Integer => m.vr("mode"),
-                BaseType::Boolean => m.vr("locked"),
-                BaseType::String => m.vr(m.input),
+                BaseType::Real => m.input,
+                BaseType::Integer => m.int_output,
+                BaseType::Boolean => m.bool_output,
+                BaseType::String => m.input,
             };
             let vrs = [good, good];
             let vp = vrs.as_ptr();
@@ -1023,8 +1074,8 @@ fn null_and_bad_arguments_for_every_pointer_argument() {
             }
             // A value reference of another type.
             let (other, other_type) = match a.base() {
-                BaseType::Real => (m.vr("mode"), "Integer"),
-                _ => (m.vr(m.output), "Real"),
+                BaseType::Real => (m.int_output, "Integer"),
+                _ => (m.output, "Real"),
             };
             let needle = format!("value reference {other} is ");
             let wrong = [other];
@@ -1321,15 +1372,20 @@ fn null_and_bad_arguments_for_every_pointer_argument() {
         drop(other);
     }
 
-    // A state of the other model: recognised and refused by every state function but
-    // fmi2FreeFMUstate (which frees any state of this library).
-    let [cone, dog] = models();
-    let donors = [
-        Donor::new(&cone, "hard-args-cross-cone-donor"),
-        Donor::new(&dog, "hard-args-cross-dog-donor"),
-    ];
-    for (m, foreign) in [(&cone, &donors[1]), (&dog, &donors[0])] {
-        let inst = Inst::new(m, &format!("hard-args-cross-{}", m.label));
+    // A state of another model: recognised and refused by every state function but
+    // fmi2FreeFMUstate (which frees any state of this library); every model with the state of
+    // every other.
+    let models = models();
+    let donors: Vec<Donor> = models
+        .iter()
+        .map(|m| Donor::new(m, &format!("hard-args-cross-{}-donor", m.label)))
+        .collect();
+    let pairs = (0..models.len()).flat_map(|i| (0..models.len()).map(move |j| (i, j)));
+    for (m, foreign, other) in pairs
+        .filter(|(i, j)| i != j)
+        .map(|(i, j)| (&models[i], &donors[j], &models[j].label))
+    {
+        let inst = Inst::new(m, &format!("hard-args-cross-{}-{other}", m.label));
         inst.init();
         let c = inst.c();
         let another = "a state of another model";
@@ -1830,7 +1886,7 @@ fn extreme_parameters_and_inputs() {
 // message naming the output, and the instance stays at its last good time.
 #[test]
 fn a_step_that_overflows_is_an_error_with_a_message() {
-    let [cone, dog] = models();
+    let (cone, dog) = (ModelInfo::named("Cone"), ModelInfo::named("Dog"));
     let cases: [(&ModelInfo, &str, f64, bool); 6] = [
         (&cone, "tau_B", 1e308, false),
         (&cone, "J_B", 5e-324, false),
@@ -1883,14 +1939,27 @@ fn a_step_that_overflows_is_an_error_with_a_message() {
 const RUN_STEPS: usize = 200;
 use clutch_fmu::variables::units::RAD_S_PER_RPM;
 
-/// One run: a model and the values set before initialization.
+/// One run: a model (its index in [`MODELS`]) and the values set before initialization.
 struct RunSpec {
     model: usize,
     set: usize,
     params: &'static [(&'static str, Value)],
 }
 
-/// Five parameter sets per model, each used by two of the ten instances of the model.
+/// Runs per model.
+const RUNS_PER_MODEL: usize = 10;
+
+/// The parameter sets of model `identifier`, used in turn by its runs: five for the Cone and
+/// the Dog (each used by two of the ten instances of the model), the defaults alone for a
+/// model without sets here.
+fn parameter_sets(identifier: &str) -> &'static [&'static [(&'static str, Value)]] {
+    match identifier {
+        "Cone" => &CONE_SETS,
+        "Dog" => &DOG_SETS,
+        _ => &[&[]],
+    }
+}
+
 const CONE_SETS: [&[(&str, Value)]; 5] = [
     &[],
     &[("J_F", Value::Real(0.03)), ("N", Value::Real(150.0))],
@@ -1911,8 +1980,9 @@ const DOG_SETS: [&[(&str, Value)]; 5] = [
 
 fn run_specs() -> Vec<RunSpec> {
     let mut specs = Vec::new();
-    for (model, sets) in [(0, CONE_SETS), (1, DOG_SETS)] {
-        for k in 0..10 {
+    for (model, m) in MODELS.iter().enumerate() {
+        let sets = parameter_sets(m.identifier());
+        for k in 0..RUNS_PER_MODEL {
             specs.push(RunSpec {
                 model,
                 set: k % sets.len(),
@@ -1977,11 +2047,11 @@ fn run_alone(m: &ModelInfo, spec: &RunSpec, name: &str) -> Vec<Vec<u64>> {
 }
 
 #[test]
-fn many_instances_of_both_models_and_threads_agree_with_single_runs() {
+fn many_instances_of_every_model_and_threads_agree_with_single_runs() {
     let started = Instant::now();
     let models = models();
     let specs = run_specs();
-    assert_eq!(specs.len(), 20);
+    assert_eq!(specs.len(), RUNS_PER_MODEL * MODELS.len());
     let label = |i: usize| {
         let s = &specs[i];
         format!("{}-set{}-{i}", models[s.model].label, s.set)
@@ -2000,7 +2070,7 @@ fn many_instances_of_both_models_and_threads_agree_with_single_runs() {
         })
         .collect();
 
-    // All twenty at once in this thread, interleaved step by step (every other step in the
+    // All at once in this thread, interleaved step by step (every other step in the
     // reverse order).
     let mut runs: Vec<Run> = specs
         .iter()
@@ -2058,8 +2128,9 @@ fn many_instances_of_both_models_and_threads_agree_with_single_runs() {
         }
     }
     println!(
-        "many_instances_of_both_models_and_threads_agree_with_single_runs: 20 runs of \
+        "many_instances_of_every_model_and_threads_agree_with_single_runs: {} runs of \
          {RUN_STEPS} steps, alone, interleaved and threaded, in {:.2?}",
+        specs.len(),
         started.elapsed()
     );
 }
@@ -2074,7 +2145,7 @@ fn many_instances_of_both_models_and_threads_agree_with_single_runs() {
 /// step (the exact solution in pieces of an eighth of a period).
 #[test]
 fn a_step_that_would_never_end_fails_with_a_message() {
-    let [cone, dog] = models();
+    let (cone, dog) = (ModelInfo::named("Cone"), ModelInfo::named("Dog"));
     type Endless<'a> = (&'a ModelInfo, &'a [(&'a str, Value)], f64, &'a str);
     let cases: [Endless; 3] = [
         (
