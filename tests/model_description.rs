@@ -1,46 +1,72 @@
-//! The generated model descriptions of both models: the checked-in copies are up to date, the
-//! GUIDs are derived from the content, and the variable tables are consistent.
+//! The generated model descriptions of every registered model (`clutch_fmu::models::MODELS`):
+//! the checked-in copies are up to date, the GUIDs are derived from the content, and the
+//! variable tables are consistent.
 
 use std::collections::HashSet;
 
 use clutch_fmu::instance::Model;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
+use clutch_fmu::models::{MODELS, Registered};
 use clutch_fmu::variables::Causality;
 
-fn checked_in_xml_is_up_to_date<M: Model>(file: &str) {
-    let path = format!("{}/modelDescription/{file}", env!("CARGO_MANIFEST_DIR"));
-    let checked_in = std::fs::read_to_string(&path).expect("the checked-in description exists");
-    assert!(
-        checked_in == M::description().xml,
-        "modelDescription/{file} is stale: run \
-         `cargo run --release -p clutch-pack -- --write-model-descriptions modelDescription`"
-    );
-}
+const REFRESH: &str =
+    "cargo run --release -p clutch-pack -- --write-model-descriptions modelDescription";
 
+/// `modelDescription/<modelIdentifier>.xml` of every registered model is its description, and
+/// no other file is there.
 #[test]
 fn checked_in_descriptions_are_up_to_date() {
-    checked_in_xml_is_up_to_date::<Cone>("Cone.xml");
-    checked_in_xml_is_up_to_date::<Dog>("Dog.xml");
+    let dir = format!("{}/modelDescription", env!("CARGO_MANIFEST_DIR"));
+    for m in MODELS {
+        let file = format!("{}.xml", m.identifier());
+        let checked_in = std::fs::read_to_string(format!("{dir}/{file}"))
+            .unwrap_or_else(|e| panic!("modelDescription/{file}: {e}: run `{REFRESH}`"));
+        assert!(
+            checked_in == m.xml(),
+            "modelDescription/{file} is stale: run `{REFRESH}`"
+        );
+    }
+    let expected: HashSet<String> = MODELS
+        .iter()
+        .map(|m| format!("{}.xml", m.identifier()))
+        .collect();
+    for entry in std::fs::read_dir(&dir).expect("modelDescription/ exists") {
+        let name = entry.expect("a directory entry").file_name();
+        let name = name.to_string_lossy();
+        assert!(
+            expected.contains(name.as_ref()),
+            "modelDescription/{name} is the description of no registered model"
+        );
+    }
 }
 
 #[test]
-fn the_two_models_have_different_guids() {
-    assert_ne!(Cone::description().guid, Dog::description().guid);
+fn the_registered_models_have_distinct_identifiers_and_guids() {
+    let identifiers: HashSet<&str> = MODELS.iter().map(|m| m.identifier()).collect();
+    let guids: HashSet<&str> = MODELS.iter().map(|m| m.guid()).collect();
+    assert_eq!(identifiers.len(), MODELS.len(), "identifiers");
+    assert_eq!(guids.len(), MODELS.len(), "GUIDs");
+    for m in MODELS {
+        assert_eq!(
+            clutch_fmu::models::find(m.identifier()).map(Registered::guid),
+            Some(m.guid())
+        );
+    }
 }
 
 #[test]
 fn guid_is_a_content_hash() {
-    guid_of::<Cone>();
-    guid_of::<Dog>();
+    for m in MODELS {
+        guid_of(m);
+    }
 }
 
 /// The GUID is an RFC 4122 name-based UUID: `{8-4-4-4-12}` hex digits, version 5 (SHA-1),
 /// variant 10, and the one in the XML.
-fn guid_of<M: Model>() {
-    let d = M::description();
-    let g = d.guid.as_str();
-    assert!(d.xml.contains(&format!("guid=\"{g}\"")));
+fn guid_of(m: &dyn Registered) {
+    let (g, xml) = (m.guid(), m.xml());
+    assert!(xml.contains(&format!("guid=\"{g}\"")));
     let hex = g
         .strip_prefix('{')
         .and_then(|g| g.strip_suffix('}'))
@@ -61,15 +87,15 @@ fn guid_of<M: Model>() {
         "variant 10: {g}"
     );
     // Hashing the description without its guid reproduces it.
-    let unsigned = d.xml.replace(g, "");
-    assert_eq!(unsigned, d.unsigned_xml());
+    let unsigned = xml.replace(g, "");
+    assert_eq!(unsigned, m.unsigned_xml());
     let hash = format!("{{{}}}", uuid_v5(&unsigned));
     assert!(
         hash == g,
         "the interface of {id} changed: its GUID {g} is no longer the hash of its description; \
          write guid: \"{hash}\" into its ModelInfo (src/models/), then refresh the checked-in \
          descriptions",
-        id = d.info.identifier
+        id = m.identifier()
     );
 }
 
@@ -80,23 +106,30 @@ fn uuid_v5(text: &str) -> String {
     uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, text.as_bytes()).to_string()
 }
 
-fn unique_and_dense<M: Model>() -> HashSet<String> {
-    let vars = M::description().table.scalar_variables();
-    let names: HashSet<_> = vars.iter().map(|v| v.name.clone()).collect();
-    assert_eq!(names.len(), vars.len(), "unique names");
-    for (i, v) in vars.iter().enumerate() {
-        assert_eq!(v.value_reference as usize, i);
-        assert!(!v.description.is_empty(), "{} has a description", v.name);
-    }
-    names
-}
-
 #[test]
 fn names_and_value_references_are_unique_and_dense() {
-    let names = unique_and_dense::<Cone>();
+    for m in MODELS {
+        let vars = m.variables();
+        let id = m.identifier();
+        let names: HashSet<_> = vars.iter().map(|v| v.name.clone()).collect();
+        assert_eq!(names.len(), vars.len(), "{id}: unique names");
+        for (i, v) in vars.iter().enumerate() {
+            assert_eq!(v.value_reference as usize, i, "{id}");
+            assert!(
+                !v.description.is_empty(),
+                "{id}: {} has a description",
+                v.name
+            );
+            assert_eq!(m.variable_name(v.value_reference), Some(v.name.clone()));
+        }
+        let past = u32::try_from(vars.len()).expect("fewer than 2^32 variables");
+        assert_eq!(m.variable_name(past), None, "{id}");
+    }
+    // The array elements are scalars of their own.
+    let names = names_of::<Cone>();
     assert!(names.contains("w_vector[10]") && names.contains("mu_kinetic_matrix[10,10]"));
     assert!(names.contains("mu_kinetic_matrix[2,3]"));
-    let names = unique_and_dense::<Dog>();
+    let names = names_of::<Dog>();
     assert!(names.contains("temperature_vector[10]") && names.contains("T_max_vector[1]"));
 }
 
@@ -258,18 +291,18 @@ fn interface_of_interface_md_is_declared() {
 
 #[test]
 fn model_structure_lists_exactly_the_outputs() {
-    outputs_listed::<Cone>();
-    outputs_listed::<Dog>();
+    for m in MODELS {
+        outputs_listed(m);
+    }
 }
 
-fn outputs_listed<M: Model>() {
-    let d = M::description();
-    let vars = d.table.scalar_variables();
+fn outputs_listed(m: &dyn Registered) {
+    let vars = m.variables();
     let outputs: Vec<usize> = (1..=vars.len())
         .filter(|&i| vars[i - 1].meta.causality == Causality::Output)
         .collect();
-    let section = d
-        .xml
+    let section = m
+        .xml()
         .split("<Outputs>")
         .nth(1)
         .unwrap()
@@ -281,5 +314,5 @@ fn outputs_listed<M: Model>() {
         .skip(1)
         .map(|s| s.split('"').next().unwrap().parse().unwrap())
         .collect();
-    assert_eq!(listed, outputs);
+    assert_eq!(listed, outputs, "{}", m.identifier());
 }
