@@ -12,8 +12,10 @@ use std::ffi::CString;
 use std::ptr;
 
 use clutch_fmu::instance::Model;
+use clutch_fmu::models::MODELS;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::units::RAD_S_PER_RPM;
+use clutch_fmu::variables::{BaseType, Causality};
 use common::*;
 use fmi_sys::fmi2::*;
 
@@ -70,13 +72,67 @@ fn instantiate_rejects_a_wrong_guid() {
         "fmi2Instantiate",
         "fmuGUID = \"{00000000-0000-0000-0000-000000000000}\" does not match the GUID",
     );
-    // The message tells the expected GUID.
-    assert_logged("api-wrong-guid", guid().to_str().unwrap());
+    // The message tells the GUID of every model of the binary.
+    for m in MODELS {
+        let known = format!("{}: \"{}\"", m.identifier(), m.guid());
+        assert_logged("api-wrong-guid", &known);
+    }
+}
+
+#[test]
+fn every_registered_guid_instantiates_its_model() {
+    // One binary serves every FMU: the GUID in modelDescription.xml selects the model. The
+    // instance has that model's variables: each output reads with the getter of its type,
+    // and the value reference past the last is unknown.
+    let lib = lib();
+    for m in MODELS {
+        let name = format!("api-registered-{}", m.identifier());
+        let guid = CString::new(m.guid()).unwrap();
+        let fmu = Fmu::with_guid(&name, &guid);
+        let variables = m.variables();
+        let outputs = |base: BaseType| -> Vec<u32> {
+            variables
+                .iter()
+                .filter(|v| {
+                    v.meta.causality == Causality::Output && v.meta.kind.base_type() == base
+                })
+                .map(|v| v.value_reference)
+                .collect()
+        };
+        let (reals, ints, bools) = (
+            outputs(BaseType::Real),
+            outputs(BaseType::Integer),
+            outputs(BaseType::Boolean),
+        );
+        let past = u32::try_from(variables.len()).unwrap();
+        let mut r = vec![0.0; reals.len()];
+        let mut i = vec![0; ints.len()];
+        let mut b = vec![0; bools.len()];
+        // SAFETY: a live instance; buffers of the lengths passed.
+        unsafe {
+            assert_eq!(lib.fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(lib.fmi2EnterInitializationMode(fmu.c), OK);
+            assert_eq!(lib.fmi2ExitInitializationMode(fmu.c), OK, "{name}");
+            assert_eq!(lib.fmi2DoStep(fmu.c, 0.0, 1e-3, 1), OK, "{name}");
+            let s = lib.fmi2GetReal(fmu.c, reals.as_ptr(), reals.len(), r.as_mut_ptr());
+            assert_eq!(s, OK, "{name}");
+            let s = lib.fmi2GetInteger(fmu.c, ints.as_ptr(), ints.len(), i.as_mut_ptr());
+            assert_eq!(s, OK, "{name}");
+            let s = lib.fmi2GetBoolean(fmu.c, bools.as_ptr(), bools.len(), b.as_mut_ptr());
+            assert_eq!(s, OK, "{name}");
+            assert_eq!(lib.fmi2GetReal(fmu.c, &past, 1, r.as_mut_ptr()), ERROR);
+        }
+        assert!(r.iter().all(|x| x.is_finite()), "{name}: {r:?}");
+        fmu.assert_error(
+            "fmi2GetReal",
+            &format!("value reference {past} does not exist"),
+        );
+    }
 }
 
 #[test]
 fn the_dog_guid_instantiates_the_dog_clutch() {
-    // One binary serves both FMUs: the GUID of Dog.xml selects the Dog model.
+    // The GUID of Dog.xml selects the Dog model.
     let name = CString::new("api-dog").unwrap();
     let dog = CString::new(Dog::description().guid.as_str()).unwrap();
     let cb = callbacks(true);

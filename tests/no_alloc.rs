@@ -7,6 +7,7 @@ use std::cell::Cell;
 use clutch_fmu::instance::lifecycle::Function;
 use clutch_fmu::instance::{Component, Instance, Model};
 use clutch_fmu::logging::Logger;
+use clutch_fmu::models::MODELS;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::Value;
@@ -43,6 +44,26 @@ fn allocations_in(f: impl FnOnce()) -> usize {
     f();
     COUNTING.with(|c| c.set(false));
     COUNT.with(Cell::get)
+}
+
+#[test]
+fn every_registered_model_steps_without_allocating_in_its_default_configuration() {
+    for m in MODELS {
+        let log = Logger::new(None, c"no-alloc".into(), false);
+        let mut instance = m.instantiate(log);
+        instance.setup_experiment(None, 0.0, None).unwrap();
+        instance.enter_initialization_mode().unwrap();
+        instance.exit_initialization_mode().unwrap();
+        let mut t = 0.0;
+        let n = allocations_in(|| {
+            for _ in 0..300 {
+                instance.enter(Function::DoStep).unwrap();
+                instance.do_step(t, 1e-3).unwrap();
+                t += 1e-3;
+            }
+        });
+        assert_eq!(n, 0, "{}: {n} allocations in 300 steps", m.identifier());
+    }
 }
 
 #[test]
