@@ -312,6 +312,55 @@ fn a_state_restores_the_life_cycle_state_and_the_parameters() {
     assert_eq!(mu, 0.5);
 }
 
+/// The state as a fresh instance gets it through the serialized form.
+fn through_bytes<M: Model>(instance: &mut Instance<M>, state: &StateBox) -> Instance<M> {
+    let bytes = instance
+        .serialize_state(Function::SerializeFmuState, state)
+        .unwrap();
+    let mut other = new_instance::<M>();
+    let restored = other.deserialize_state(&bytes).expect("restored");
+    other.set_state(&restored).unwrap();
+    other
+}
+
+#[test]
+fn a_state_taken_after_a_retune_continues_bit_for_bit_through_its_bytes() {
+    // A tunable parameter changed between steps: the model is rebuilt from the variables on
+    // restore, so the retuned value must be the one it runs with (and the integrator's
+    // memory the one the retune left).
+    let mut instance = start::<Cone>(&CONE[0]);
+    run_to(&mut instance, 0.05);
+    set_reals(&mut instance, &[("mu_kinetic", 0.2), ("c_visc", 0.01)]);
+    let state = get_state(&mut instance);
+    let mut other = through_bytes(&mut instance, &state);
+    assert_eq!(run_to(&mut other, 0.3), run_to(&mut instance, 0.3));
+}
+
+#[test]
+fn terminated_and_error_states_restore_through_their_bytes() {
+    // Terminated: the model is kept; its outputs read back as they were.
+    let mut instance = start::<Cone>(&CONE[0]);
+    run_to(&mut instance, 0.1);
+    instance.terminate().unwrap();
+    let state = get_state(&mut instance);
+    let mut other = through_bytes(&mut instance, &state);
+    assert_eq!(everything(&mut other), everything(&mut instance));
+    assert!(other.enter(Function::DoStep).is_err(), "terminated");
+    // Error (a failed initialization): no model, only fmi2Reset and the getters go on.
+    let mut failed = new_instance::<Cone>();
+    set_reals(&mut failed, &[("J_B", -1.0)]);
+    failed.setup_experiment(None, 0.0, None).unwrap();
+    failed.enter_initialization_mode().unwrap();
+    assert!(failed.exit_initialization_mode().is_err());
+    let state = get_state(&mut failed);
+    let mut other = through_bytes(&mut failed, &state);
+    assert!(other.enter(Function::DoStep).is_err(), "in the Error state");
+    other.enter(Function::Reset).unwrap();
+    other.reset().unwrap();
+    let mut again = start::<Cone>(&CONE[0]);
+    assert_eq!(everything(&mut other).len(), everything(&mut again).len());
+}
+
 /// A serialized Cone state at 0.3 s of the default run.
 fn cone_bytes() -> (Instance<Cone>, Vec<u8>) {
     let mut instance = start::<Cone>(&CONE[0]);

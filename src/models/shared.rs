@@ -118,7 +118,10 @@ pub fn parse<T: Copy, const K: usize>(
     value: i32,
     variants: [T; K],
 ) -> Result<T, String> {
-    debug_assert_eq!(
+    // Checked at every parse (initialization only, so it costs nothing that matters): the
+    // tests parse every enumeration, so a variant list that lost step with its items fails
+    // there first.
+    assert_eq!(
         K,
         e.items.len(),
         "{name}: one variant per item of {}",

@@ -8,7 +8,7 @@ use clutch_fmu::models::dog::{Dog, DogVariables};
 
 use crate::plot::{self, Panel};
 use crate::runs::{self, flag, series};
-use clutch_fmu::variables::units::{DEG_PER_RAD, RAD_PER_DEG, RPM_PER_RAD_S};
+use clutch_fmu::variables::units::{RAD_PER_DEG, RPM_PER_RAD_S};
 
 type Rows = runs::Rows<DogVariables>;
 
@@ -182,7 +182,7 @@ fn backlash_engagement() -> Result<(&'static str, String), String> {
     let panels = [
         Panel {
             y_label: "relative angle dphi [deg]",
-            series: vec![("dphi", series(&rows, |v| v.dphi * DEG_PER_RAD))],
+            series: vec![("dphi", series(&rows, |v| v.dphi / RAD_PER_DEG))],
         },
         Panel {
             y_label: "relative speed w [rpm]",
@@ -229,7 +229,7 @@ fn backlash_port_engagement() -> Result<(&'static str, String), String> {
         },
         Panel {
             y_label: "relative angle dphi [deg]",
-            series: vec![("dphi", series(&rows, |v| v.dphi * DEG_PER_RAD))],
+            series: vec![("dphi", series(&rows, |v| v.dphi / RAD_PER_DEG))],
         },
         Panel {
             y_label: "force on the linkage [N]",
