@@ -22,6 +22,9 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
 from crossing import zero_crossing  # noqa: E402 (scripts/crossing.py, after its directory is on sys.path)
 
+# Every model of the library, one FMU each (modelIdentifier): modelDescription/ holds exactly the
+# registered ones, which tests/model_description.rs checks against models::MODELS.
+MODELS = sorted(p.stem for p in (ROOT / "modelDescription").glob("*.xml"))
 CONE_FMU = ROOT / "fmu" / "Cone.fmu"
 DOG_FMU = ROOT / "fmu" / "Dog.fmu"
 

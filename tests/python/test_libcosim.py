@@ -52,7 +52,7 @@ from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 from libcosimpy._internal import get_last_error_message
 
-from conftest import cone_lock, fmu_defaults, slip_zero_time
+from conftest import MODELS, ROOT, cone_lock, fmu_defaults, packed_fmu, slip_zero_time
 from units import RAD_S_PER_RPM, RPM_PER_RAD_S  # scripts/units.py (conftest.py puts scripts/ on sys.path)
 
 SAME = 1e-12
@@ -143,9 +143,9 @@ def assert_same(lc, reference, what):
 # Loading, variables and the time grid
 
 
-@pytest.mark.parametrize("which", ["Cone", "Dog"])
-def test_libcosim_sees_every_variable_but_the_enumerations(which, cone_fmu_path, dog_fmu_path):
-    path = cone_fmu_path if which == "Cone" else dog_fmu_path
+@pytest.mark.parametrize("which", MODELS)
+def test_libcosim_sees_every_variable_but_the_enumerations(which):
+    path = packed_fmu(ROOT / "fmu" / f"{which}.fmu")
     md = fmpy.read_model_description(str(path))
     execution = CosimExecution.from_step_size(H_NS)
     slave = CosimLocalSlave(str(path), which.lower())

@@ -30,7 +30,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import MODELS, ROOT
 from test_cone_configurations import BALANCE_RUNS as CONE_RUNS
 from test_dog_acceptance import BALANCE_RUNS as DOG_RUNS
 
@@ -103,10 +103,10 @@ class Fmu:
 @pytest.fixture(scope="session")
 def fmus(tmp_path_factory):
     folder = tmp_path_factory.mktemp("fmus")
-    return {name: Fmu(ROOT / "fmu" / f"{name}.fmu", folder / name) for name in ("Cone", "Dog")}
+    return {name: Fmu(ROOT / "fmu" / f"{name}.fmu", folder / name) for name in MODELS}
 
 
-@pytest.mark.parametrize("name", ["Cone", "Dog"])
+@pytest.mark.parametrize("name", MODELS)
 def test_both_platforms_are_packed(fmus, name):
     assert sorted(fmpy.supported_platforms(str(fmus[name].path))) == ["linux64", "win64"]
     info = run([str(ROOT / ".venv" / "bin" / "fmpy"), "info", str(fmus[name].path)], check=True)
@@ -123,7 +123,7 @@ def glibc_versions(library):
     return sorted(versions, key=lambda v: tuple(int(x) for x in v.split(".")))
 
 
-@pytest.mark.parametrize("name", ["Cone", "Dog"])
+@pytest.mark.parametrize("name", MODELS)
 def test_linux64_loads_on_glibc_2_17(fmus, name, header_functions):
     so = fmus[name].binary("linux64")
     versions = glibc_versions(so)
@@ -141,7 +141,7 @@ def pe_table(dll):
     return run([tool("x86_64-w64-mingw32-objdump"), "-p", str(dll)], check=True).stdout
 
 
-@pytest.mark.parametrize("name", ["Cone", "Dog"])
+@pytest.mark.parametrize("name", MODELS)
 def test_win64_exports_the_fmi2_functions_and_imports_only_windows_dlls(fmus, name, header_functions):
     table = pe_table(fmus[name].binary("win64"))
     names = table.split("[Ordinal/Name Pointer] Table", 1)[1].split("\n\n", 1)[0]

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import CONE_FMU, DOG_FMU, fmu_defaults, r_eff, slip_zero_time
+from conftest import CONE_FMU, DOG_FMU, MODELS, ROOT, fmu_defaults, r_eff, slip_zero_time
 
 FOLDER = "extra/org.fmi-standard.fmi-ls-ref"
 LS = "{http://fmi-standard.org/fmi-ls-manifest}"
@@ -30,7 +30,7 @@ def reference(fmu):
     return root, related[0], result
 
 
-@pytest.mark.parametrize("fmu", [CONE_FMU, DOG_FMU], ids=["Cone", "Dog"])
+@pytest.mark.parametrize("fmu", [ROOT / "fmu" / f"{m}.fmu" for m in MODELS], ids=MODELS)
 def test_the_manifest_names_the_result_of_the_default_experiment(fmu):
     root, related, result = reference(fmu)
     assert root.tag == "fmiReferences"
@@ -47,7 +47,7 @@ def test_the_manifest_names_the_result_of_the_default_experiment(fmu):
     assert len(result) == n + 1 and result["time"].iloc[-1] == pytest.approx(float(exp.stopTime), abs=1e-12)
 
 
-@pytest.mark.parametrize("fmu", [CONE_FMU, DOG_FMU], ids=["Cone", "Dog"])
+@pytest.mark.parametrize("fmu", [ROOT / "fmu" / f"{m}.fmu" for m in MODELS], ids=MODELS)
 def test_fmpy_reproduces_the_reference_result_exactly(fmu):
     """fmpy with nothing set runs the default experiment; the FMU is deterministic and the
     result was written with round-trip precision, so every value must be the same double."""
