@@ -1652,22 +1652,14 @@ fn one_long_step_and_many_short_ones_agree() {
 }
 
 /// A finite but huge input once made the integrator's starting step 0 (its error norm
-/// overflowed) and fmi2DoStep looped forever; it must return, with a result or an error.
+/// overflowed) and fmi2DoStep looped forever; it must return, with a result or an error. The
+/// step's work is bounded by counts (the integrator's step budget), so it returns.
 #[test]
 fn a_huge_finite_input_does_not_hang_do_step() {
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let fmu = Fmu::new("api-huge-input");
-        fmu.init();
-        assert_eq!(fmu.set_real("tau_B", 1e200), OK);
-        let status = fmu.do_step(0.0, 1e-3);
-        let _ = tx.send(status);
-    });
-    // A guard against a hang only: the step itself is bounded by counts, and takes
-    // milliseconds.
-    let status = rx
-        .recv_timeout(std::time::Duration::from_secs(600))
-        .expect("fmi2DoStep returns (not a hang)");
+    let fmu = Fmu::new("api-huge-input");
+    fmu.init();
+    assert_eq!(fmu.set_real("tau_B", 1e200), OK);
+    let status = fmu.do_step(0.0, 1e-3);
     // Either a result or an error with a message; never a hang.
     assert!(status == OK || status == ERROR, "{status}");
 }

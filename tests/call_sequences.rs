@@ -16,7 +16,6 @@
 mod calls;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::time::Instant;
 
 /// Sequences per run, and their longest length in bytes (tuned so that the test takes well
 /// under a minute in the debug profile).
@@ -81,7 +80,6 @@ fn check(i: usize) -> calls::Stats {
 
 #[test]
 fn random_call_sequences_keep_the_invariants() {
-    let started = Instant::now();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
     let per_thread: Vec<Vec<(usize, calls::Stats)>> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads)
@@ -107,8 +105,8 @@ fn random_call_sequences_keep_the_invariants() {
     }
     println!(
         "{SEQUENCES} sequences: {} operations, {} FMI calls, {} instances, {} initialized, \
-         {} successful steps ({:.2} s simulated), {} states deserialized, in {:.1} s on \
-         {threads} threads",
+         {} successful steps ({:.2} s simulated), {} states deserialized, on {threads} \
+         threads",
         total.operations,
         total.calls,
         total.instances,
@@ -116,7 +114,6 @@ fn random_call_sequences_keep_the_invariants() {
         total.steps,
         total.simulated,
         total.deserialized,
-        started.elapsed().as_secs_f64()
     );
     assert_eq!(all.len(), SEQUENCES);
     // The sequences get somewhere: instances are created and simulations advance.
@@ -143,24 +140,11 @@ fn degenerate_inputs() {
 // call. The random runs still steer around huge steps and huge values: such a step is now
 // refused after a bounded amount of work, but that costs up to a few seconds each.
 
-/// Runs `hex` with `calls::run_strict` in a thread and returns what it did; fails if an
-/// invariant breaks. What a finding's fix bounds is the work (integrator steps, exact pieces):
-/// each test asserts the outcome by counts. The watchdog only turns a real hang (a fix
-/// undone) into a failure instead of a stuck test run: 600 s, far beyond the seconds the
-/// bounded work takes in the debug profile even on a loaded machine.
+/// Runs `hex` with `calls::run_strict` and returns what it did; fails if an invariant breaks.
+/// What a finding's fix bounds is the work (integrator steps, exact pieces): each test asserts
+/// the outcome by counts, and no clock is read.
 fn reproduce(hex: &str) -> calls::Stats {
-    const WATCHDOG: u64 = 600;
-    let data = unhex(hex);
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let result = catch_unwind(AssertUnwindSafe(|| calls::run_strict(&data)));
-        let _ = tx.send(result.ok());
-    });
-    match rx.recv_timeout(std::time::Duration::from_secs(WATCHDOG)) {
-        Ok(Some(stats)) => stats,
-        Ok(None) => panic!("an invariant is broken (the message is above)"),
-        Err(_) => panic!("the call sequence has not returned after {WATCHDOG} s: a hang"),
-    }
+    calls::run_strict(&unhex(hex))
 }
 
 // Byte strings, operation by operation (see the encoding in tests/support/calls.rs):

@@ -23,7 +23,6 @@ use std::cell::Cell;
 use std::collections::HashMap;
 use std::ffi::{CStr, CString, c_void};
 use std::ptr;
-use std::time::Instant;
 
 use clutch_fmu::models::{MODELS, Registered};
 use clutch_fmu::variables::{BaseType, Causality, ScalarVariable, Value, Variability};
@@ -871,7 +870,6 @@ fn expectation(f: Fun, kind: fmi2StatusKind, st: St) -> (fmi2Status, String) {
 
 #[test]
 fn every_function_in_every_state() {
-    let started = Instant::now();
     let mut calls = 0usize;
     let mut by_outcome: HashMap<&str, usize> = HashMap::new();
     // The table lists exactly the co-simulation and common functions.
@@ -923,10 +921,9 @@ fn every_function_in_every_state() {
     let per_state = (FUNS.len() - 5) + 5 * STATUS_KINDS.len();
     println!(
         "every_function_in_every_state: {calls} calls ({per_state} per model and state, \
-         {} states, {} models) in {:.2?}: {by_outcome:?}",
+         {} states, {} models): {by_outcome:?}",
         REACHABLE.len(),
-        MODELS.len(),
-        started.elapsed()
+        MODELS.len()
     );
     assert_eq!(per_state, 56);
     assert_eq!(calls, MODELS.len() * REACHABLE.len() * per_state);
@@ -1808,7 +1805,6 @@ fn run_extreme(m: &ModelInfo, case: &Extreme, name: &str) -> Fate {
 
 #[test]
 fn extreme_parameters_and_inputs() {
-    let started = Instant::now();
     let models = models();
     let cases = extreme_cases(&models);
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -1822,17 +1818,16 @@ fn extreme_parameters_and_inputs() {
                     let Some(case) = cases.get(i) else { break };
                     let m = &models[case.model];
                     let name = format!("hard-extreme-{}-{i}", m.label);
-                    let t0 = Instant::now();
                     let fate = run_extreme(m, case, &name);
-                    results.lock().unwrap().push((i, fate, t0.elapsed()));
+                    results.lock().unwrap().push((i, fate));
                 }
             });
         }
     });
     let mut results = results.into_inner().unwrap();
-    results.sort_by_key(|(i, _, _)| *i);
+    results.sort_by_key(|(i, _)| *i);
     assert_eq!(results.len(), cases.len());
-    let count = |f: &dyn Fn(Fate) -> bool| results.iter().filter(|(_, fate, _)| f(*fate)).count();
+    let count = |f: &dyn Fn(Fate) -> bool| results.iter().filter(|(_, fate)| f(*fate)).count();
     let at_set = count(&|f| f == Fate::RejectedAtSet);
     let at_init = count(&|f| f == Fate::RejectedAtInit);
     let at_step = count(&|f| f == Fate::RejectedAtStep);
@@ -1841,28 +1836,14 @@ fn extreme_parameters_and_inputs() {
     // outputs: a step that overflows is an error (`a_step_that_overflows_is_an_error_...`).
     let not_finite = count(&|f| f == Fate::RanThrough { finite: false });
     println!(
-        "extreme_parameters_and_inputs: {} (variable, value) cases in {:.2?} ({workers} \
-         threads): {at_set} rejected when set, {at_init} at initialization, {at_step} at a \
+        "extreme_parameters_and_inputs: {} (variable, value) cases ({workers} threads): {at_set} rejected when set, {at_init} at initialization, {at_step} at a \
          step, {through} ran through {EXTREME_STEPS} steps ({not_finite} of them with \
          non-finite outputs)",
-        cases.len(),
-        started.elapsed()
+        cases.len()
     );
-    let mut slow = results.clone();
-    slow.sort_by_key(|(_, _, d)| std::cmp::Reverse(*d));
-    for (i, fate, d) in slow.iter().take(5) {
-        let c = &cases[*i];
-        println!(
-            "  slowest: {} {} = {:?}{}: {fate:?} in {d:.2?}",
-            models[c.model].label,
-            c.variable,
-            c.value,
-            if c.after_init { " (after init)" } else { "" }
-        );
-    }
-    for (i, _, _) in results
+    for (i, _) in results
         .iter()
-        .filter(|(_, f, _)| *f == Fate::RanThrough { finite: false })
+        .filter(|(_, f)| *f == Fate::RanThrough { finite: false })
         .take(40)
     {
         let c = &cases[*i];
@@ -2048,7 +2029,6 @@ fn run_alone(m: &ModelInfo, spec: &RunSpec, name: &str) -> Vec<Vec<u64>> {
 
 #[test]
 fn many_instances_of_every_model_and_threads_agree_with_single_runs() {
-    let started = Instant::now();
     let models = models();
     let specs = run_specs();
     assert_eq!(specs.len(), RUNS_PER_MODEL * MODELS.len());
@@ -2129,9 +2109,8 @@ fn many_instances_of_every_model_and_threads_agree_with_single_runs() {
     }
     println!(
         "many_instances_of_every_model_and_threads_agree_with_single_runs: {} runs of \
-         {RUN_STEPS} steps, alone, interleaved and threaded, in {:.2?}",
-        specs.len(),
-        started.elapsed()
+         {RUN_STEPS} steps, alone, interleaved and threaded",
+        specs.len()
     );
 }
 
@@ -2181,9 +2160,7 @@ fn a_step_that_would_never_end_fails_with_a_message() {
         assert_eq!(inst.setup(), OK);
         assert_eq!(inst.enter(), OK);
         assert_eq!(inst.exit(), OK, "{name}: {:?}", inst.texts());
-        let started = std::time::Instant::now();
         assert_eq!(inst.step(0.0, h), ERROR, "{name}");
-        println!("{name}: refused after {:.2?}", started.elapsed());
         assert_error_logged(&name, "fmi2DoStep", needle);
         if h == 1e300 {
             // The step's length or end time in exponent form, not as a 301-digit number.

@@ -534,7 +534,7 @@ def test_default_experiment_slips_then_locks(cone_fmu_path, tmp_path):
     fmpy_cli = Path(sys.executable).with_name("fmpy")
     proc = subprocess.run(
         [str(fmpy_cli), "simulate", str(cone_fmu_path), "--output-file", str(csv_file)],
-        capture_output=True, text=True, timeout=600,
+        capture_output=True, text=True,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     r = read_result_csv(csv_file)

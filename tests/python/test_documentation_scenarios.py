@@ -45,7 +45,7 @@ def test_the_documentation_command_runs_the_scenario(name, tmp_path):
     # The venv's fmpy first on PATH, as scenarios.run has it.
     env = dict(os.environ, PATH=os.pathsep.join([str(Path(sys.executable).parent), os.environ.get("PATH", "")]))
     done = subprocess.run(["sh", "-c", mine[0]], cwd=tmp_path, capture_output=True, text=True,
-                          env=env, timeout=600)
+                          env=env)
     assert done.returncode == 0, done.stdout + done.stderr
     from_page = scenarios.read_result(tmp_path / f"{name}_result.csv")
 

@@ -114,7 +114,7 @@ def test_a_state_serialized_in_one_process_restores_in_another(case, tmp_path, c
     for mode in ("save", "restore"):
         out = tmp_path / f"{mode}.npy"
         subprocess.run([sys.executable, str(worker), fmu, mode, str(state), str(out), json.dumps(config)],
-                       check=True, capture_output=True, timeout=600)
+                       check=True, capture_output=True)
         runs[mode] = np.load(out)
     assert state.read_bytes()[:8] == b"CLUTCHST"
     saved, restored = runs["save"], runs["restore"]

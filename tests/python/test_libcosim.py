@@ -179,7 +179,7 @@ def test_the_fmu_steps_exactly_on_libcosims_nanosecond_grid(cone_fmu_path):
     )
     for step_ns, stop_ns in ((1_000_000, 400_000_000), (100_000, 100_000_000)):
         run = subprocess.run([sys.executable, "-c", worker, str(cone_fmu_path), str(step_ns), str(stop_ns)],
-                             capture_output=True, text=True, timeout=600)
+                             capture_output=True, text=True)
         assert run.returncode == 0, (run.stdout + run.stderr)[-2000:]
         ends = [float(x) for x in re.findall(r"fmi2DoStep: t = (\S+): ", run.stdout)]
         n = stop_ns // step_ns

@@ -57,7 +57,7 @@ def tool(name):
 
 
 def run(args, **kwargs):
-    return subprocess.run(args, capture_output=True, text=True, timeout=600, **kwargs)
+    return subprocess.run(args, capture_output=True, text=True, **kwargs)
 
 
 @pytest.fixture(scope="session")

@@ -182,8 +182,7 @@ def workdir(tmp_path_factory, cone_fmu_path, dog_fmu_path):
 @pytest.mark.parametrize("command", readme_commands())
 def test_readme_command(workdir, command):
     args = shlex.split(command)
-    proc = subprocess.run([str(FMPY), *args[1:]], cwd=workdir, capture_output=True, text=True,
-                          timeout=600)
+    proc = subprocess.run([str(FMPY), *args[1:]], cwd=workdir, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert "Warning" not in proc.stdout + proc.stderr, proc.stdout + proc.stderr
     out = output_file(command)

@@ -40,7 +40,6 @@ import os
 import socket
 import subprocess
 import sys
-import threading
 import zipfile
 from pathlib import Path
 
@@ -149,19 +148,13 @@ def forget_scripts():
 def test_workers_without_the_code_get_it_from_the_client(cone_fmu_path, design, config, serial_table):
     """Workers on other machines need no copy of scripts/: the plugin and the tasks carry the
     package's code (and crossing.py's) by value."""
-    tables = []
     with dask.config.set(PATIENT), LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=":0") as cluster, \
             Client(cluster) as client:
         assert all(client.run(forget_scripts).values())
-        # In a thread with a hang guard (generous: a busy machine is slow, never this slow): a
-        # worker that cannot unpickle what it is sent stops taking messages, and the sweep
-        # would wait for it forever.
-        sweep = threading.Thread(daemon=True, target=lambda: tables.append(
-            run_dask(client, cone_fmu_path, design, config, progress=False)))
-        sweep.start()
-        sweep.join(timeout=600)
-        assert tables, "the sweep did not finish: the workers cannot unpickle the tasks or the plugin"
-    pd.testing.assert_frame_equal(tables[0], serial_table, check_exact=True)
+        # No clock: a worker that cannot unpickle what it is sent stops taking messages, so a
+        # regression shows as this test not finishing (the CI run's own limit), not as a race.
+        table = run_dask(client, cone_fmu_path, design, config, progress=False)
+    pd.testing.assert_frame_equal(table, serial_table, check_exact=True)
 
 
 def test_workers_that_cannot_load_the_fmu_give_one_error(client, cone_fmu_path, design, config, tmp_path):
@@ -270,7 +263,7 @@ def run_cli(*args):
     """The command line as scripts/sweep runs it (python -m clutch_sweep, scripts/ on the path)."""
     path = os.pathsep.join([str(ROOT / "scripts"), *filter(None, [os.environ.get("PYTHONPATH")])])
     return subprocess.run([sys.executable, "-m", "clutch_sweep", "--no-progress", *args],
-                          env=dict(os.environ, PYTHONPATH=path), capture_output=True, text=True, timeout=600)
+                          env=dict(os.environ, PYTHONPATH=path), capture_output=True, text=True)
 
 
 def test_cli_compare_serial_tables_plots(tmp_path, serial_table):

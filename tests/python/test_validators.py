@@ -32,7 +32,7 @@ def fmu(request):
 def run_fmutool_check(fmu):
     """Run `fmutool -input FMU -check`; returns (exit code, output lines, problem lines)."""
     proc = subprocess.run(
-        [str(FMUTOOL), "-input", str(fmu), "-check"], capture_output=True, text=True, timeout=600
+        [str(FMUTOOL), "-input", str(fmu), "-check"], capture_output=True, text=True
     )
     lines = (proc.stdout + proc.stderr).splitlines()
     # fmutool prefixes each message with its level, e.g. "ERROR    | ..." or "WARNING  | ..."
@@ -65,7 +65,7 @@ def test_fmpy_validate_fmu_reports_no_problems(fmu):
 
 def test_fmpy_validate_cli(fmu):
     proc = subprocess.run(
-        [str(FMPY_CLI), "validate", str(fmu[1])], capture_output=True, text=True, timeout=600
+        [str(FMPY_CLI), "validate", str(fmu[1])], capture_output=True, text=True
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "No problems found." in proc.stdout, proc.stdout + proc.stderr
