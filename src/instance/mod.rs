@@ -40,28 +40,36 @@ impl Experiment {
     /// Checks an experiment that did not come through `fmi2SetupExperiment` (a deserialized
     /// FMU state's) against the rules that function enforces.
     pub fn check(&self) -> Result<(), String> {
-        let (start, tol) = (self.start_time, self.tolerance);
-        if !start.is_finite() {
-            return Err(format!(
-                "startTime ({start}) must be a finite number",
-                start = Num(start)
-            ));
-        }
-        if let Some(stop) = self.stop_time
-            && !(stop.is_finite() && stop >= start)
-        {
-            return Err(format!(
-                "stopTime ({stop}) must be finite and not before startTime ({start})",
-                stop = Num(stop),
-                start = Num(start)
-            ));
-        }
+        Experiment::check_times(self.start_time, self.stop_time)?;
+        let tol = self.tolerance;
         let (lo, hi) = TOLERANCE_RANGE;
         if !(lo..=hi).contains(&tol) {
             return Err(format!(
                 "tolerance ({tol}) must lie in [{lo:e}, {hi:e}], where fmi2SetupExperiment \
                  clamps it",
                 tol = Num(tol)
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Experiment {
+    /// The rules of `fmi2SetupExperiment`'s `startTime` and `stopTime`.
+    fn check_times(start: f64, stop: Option<f64>) -> Result<(), String> {
+        if !start.is_finite() {
+            return Err(format!(
+                "startTime = {start} must be a finite number",
+                start = Num(start)
+            ));
+        }
+        if let Some(stop) = stop
+            && (!stop.is_finite() || stop < start)
+        {
+            return Err(format!(
+                "stopTime = {stop} must be finite and not before startTime = {start}",
+                stop = Num(stop),
+                start = Num(start)
             ));
         }
         Ok(())
@@ -443,27 +451,7 @@ impl<M: Model> Component for Instance<M> {
         stop: Option<f64>,
     ) -> Outcome {
         let f = Function::SetupExperiment;
-        if !start.is_finite() {
-            return Err(self.fail(
-                f,
-                &format!(
-                    "startTime = {start} must be a finite number",
-                    start = Num(start)
-                ),
-            ));
-        }
-        if let Some(stop) = stop
-            && (!stop.is_finite() || stop < start)
-        {
-            return Err(self.fail(
-                f,
-                &format!(
-                    "stopTime = {stop} must be finite and not before startTime = {start}",
-                    stop = Num(stop),
-                    start = Num(start)
-                ),
-            ));
-        }
+        Experiment::check_times(start, stop).map_err(|m| self.fail(f, &m))?;
         let mut status = Status::Ok;
         let tolerance = match tolerance {
             None => DEFAULT_TOLERANCE,

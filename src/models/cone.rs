@@ -24,7 +24,7 @@ use crate::variables::{Meta, Num};
 use serde::{Deserialize, Serialize};
 
 use super::friction_clutch::{self, FrictionClutch};
-use super::running::{self, LinkageStart, System};
+use super::running::{self, HeldMode, System};
 use super::shared::{self, *};
 use crate::instance::Running;
 
@@ -817,29 +817,17 @@ impl Clutch {
     }
 }
 
-/// The Cone's own part of the dynamic state ([`System::Discrete`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Discrete {
-    u: Inputs,
-    mode: Mode,
-    linkage: LinkageStart,
-}
-
 impl System<NX> for Clutch {
     type Vars = ConeVariables;
-    type Discrete = Discrete;
+    type Discrete = HeldMode<Inputs, Mode>;
 
-    fn discrete(&self) -> Discrete {
-        Discrete {
-            u: self.u,
-            mode: self.mode,
-            linkage: LinkageStart::of(&self.linkage_path),
-        }
+    fn discrete(&self) -> Self::Discrete {
+        HeldMode::new(self.u, self.mode, &self.linkage_path)
     }
 
     /// The linkage contact must be a stop of this configuration's linkage, the table regions
     /// regions of its tables.
-    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+    fn install(&mut self, d: &Self::Discrete, t: f64) -> Result<(), String> {
         running::held_inputs(&d.u.named())?;
         let c = &self.p.coefficients;
         running::stop(

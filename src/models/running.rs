@@ -25,7 +25,7 @@ use crate::physics::linkage::{Linkage, Touching, Trajectory};
 use crate::physics::table::Axis;
 use crate::variables::Num;
 
-use super::shared::HeldInputs;
+use super::shared::{HeldInputs, finite};
 use crate::instance::Running;
 
 /// What a hybrid system integrated by Dormand-Prince supplies to run as a model.
@@ -152,15 +152,6 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
 // Checks of the fields of a dynamic state; each message names the field, its value and the
 // rule.
 
-/// A time or state value: finite.
-pub fn finite(field: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(format!("{field} ({v}) must be a finite number", v = Num(v)))
-    }
-}
-
 /// Held inputs: finite, as `fmi2DoStep` requires of the inputs it holds.
 pub fn held_inputs(inputs: &[(&str, f64)]) -> Result<(), String> {
     for &(name, v) in inputs {
@@ -212,6 +203,26 @@ pub fn stop(field: &str, stop: Touching, linkage: Option<&Linkage>) -> Result<()
         (Some(i), None) => Err(format!(
             "{field} ({i}) must be none: no linkage with stops is in use"
         )),
+    }
+}
+
+/// The system's own part of the dynamic state ([`System::Discrete`]) of the models with a mode
+/// and a linkage trajectory (the Cone, the Dog's friction clutch approximation and modal
+/// clutch): the inputs held over the last step, the mode, and where the trajectory started.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeldMode<U, M> {
+    pub u: U,
+    pub mode: M,
+    pub linkage: LinkageStart,
+}
+
+impl<U, M> HeldMode<U, M> {
+    pub fn new(u: U, mode: M, linkage_path: &(f64, Trajectory)) -> HeldMode<U, M> {
+        HeldMode {
+            u,
+            mode,
+            linkage: LinkageStart::of(linkage_path),
+        }
     }
 }
 

@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::models::friction_clutch::{self, FrictionClutch};
-use crate::models::running::{self, LinkageStart, System};
+use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::{self, *};
 
 const PHI_R: usize = 0;
@@ -192,7 +192,7 @@ impl Lever {
 
 /// The discrete state.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Mode {
+pub(super) struct Mode {
     clutch: ClutchMode,
     /// The slip is within `w_tol` (the lock band, [`friction::slipping_indicators`]).
     in_band: bool,
@@ -545,29 +545,17 @@ pub(super) fn configure(
     })
 }
 
-/// The friction clutch approximation's own part of the dynamic state ([`System::Discrete`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub(super) struct Discrete {
-    u: Inputs,
-    mode: Mode,
-    linkage: LinkageStart,
-}
-
 impl System<NX> for Clutch {
     type Vars = DogVariables;
-    type Discrete = Discrete;
+    type Discrete = HeldMode<Inputs, Mode>;
 
-    fn discrete(&self) -> Discrete {
-        Discrete {
-            u: self.u,
-            mode: self.mode,
-            linkage: LinkageStart::of(&self.linkage_path),
-        }
+    fn discrete(&self) -> Self::Discrete {
+        HeldMode::new(self.u, self.mode, &self.linkage_path)
     }
 
     /// The linkage contact must be a stop of the conserving port's linkage in use (blocking
     /// stop up or down; none without the port), the temperature region one of its table.
-    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+    fn install(&mut self, d: &Self::Discrete, t: f64) -> Result<(), String> {
         running::held_inputs(&d.u.named())?;
         let m = &d.mode;
         let linkage = self.p.port.as_ref().map(|port| port.linkage(m.blocked));

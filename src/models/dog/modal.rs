@@ -29,7 +29,7 @@ use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, shafts, start_speeds};
-use crate::models::running::{self, LinkageStart, System};
+use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::*;
 
 const PHI_R: usize = 0;
@@ -161,7 +161,7 @@ impl Phase {
 
 /// The discrete state.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Mode {
+pub(super) struct Mode {
     phase: Phase,
     /// `|w| < w_threshold`: a discrete state, so that entering and leaving the band are
     /// located even when the relative speed passes through it within one step.
@@ -467,29 +467,17 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dyn
     })
 }
 
-/// The dynamic modal clutch's own part of the dynamic state ([`System::Discrete`]).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub(super) struct Discrete {
-    u: Inputs,
-    mode: Mode,
-    linkage: LinkageStart,
-}
-
 impl System<NX> for Clutch {
     type Vars = DogVariables;
-    type Discrete = Discrete;
+    type Discrete = HeldMode<Inputs, Mode>;
 
-    fn discrete(&self) -> Discrete {
-        Discrete {
-            u: self.u,
-            mode: self.mode,
-            linkage: LinkageStart::of(&self.linkage_path),
-        }
+    fn discrete(&self) -> Self::Discrete {
+        HeldMode::new(self.u, self.mode, &self.linkage_path)
     }
 
     /// The linkage contact must be a stop of the phase's linkage (none in static contact,
     /// where the block holds the linkage).
-    fn install(&mut self, d: &Discrete, t: f64) -> Result<(), String> {
+    fn install(&mut self, d: &Self::Discrete, t: f64) -> Result<(), String> {
         running::held_inputs(&d.u.named())?;
         let (t0, x_e0) = d.linkage.checked(t)?;
         running::sign("mode.side", d.mode.side)?;

@@ -52,7 +52,7 @@ use super::port::{ConservingPort, teeth_name};
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::instance::Running;
 use crate::integrator::dopri5::Memory;
-use crate::models::running::{self, decode, encode, finite as check_finite};
+use crate::models::running::{self, decode, encode};
 use crate::models::shared::*;
 
 /// Passes of the decision at one instant (each changes one part of the discrete state).
@@ -867,7 +867,7 @@ impl Running<DogVariables> for DynamicBacklash {
             ("s.e_loss", s.e_loss),
             ("link.x_e", link.x_e),
         ] {
-            check_finite(field, v)?;
+            finite(field, v)?;
         }
         let (Region::Gap(k) | Region::Tips(k)) = saved.region;
         if !(k.is_finite() && k.fract() == 0.0) {
