@@ -1152,8 +1152,13 @@ fn a_category_list_restricts_logging_to_it() {
     run(&fmu, 0.0, 1e-3, 200);
     let texts = fmu.texts();
     assert!(texts.iter().any(|m| m.contains("-> Locked")), "{texts:?}");
-    // Nothing but the event (logAll's per-step messages are off).
-    assert_eq!(texts.len(), 1, "{texts:?}");
+    // Nothing but the events, the slip entering the velocity band and the lock (logAll's
+    // per-step messages are off).
+    assert_eq!(texts.len(), 2, "{texts:?}");
+    assert!(
+        texts[0].ends_with("|w| above w_tol -> |w| within w_tol"),
+        "{texts:?}"
+    );
     // Errors are still reported.
     assert_eq!(fmu.do_step(0.0, 1e-3), ERROR);
     fmu.assert_error("fmi2DoStep", "currentCommunicationPoint = 0");

@@ -188,7 +188,10 @@ fn finding_huge_step_never_returns() {
 /// of them for 0.01 s). `c_visc = 1e7` already takes 3.7 s per 0.01 s in the debug profile.
 /// Either the parameter range is bounded (`max` in the model description and a check), or
 /// the integrator gives up with an error after a bounded number of steps (or handles the
-/// stiffness).
+/// stiffness). Since the fixed-friction Cone follows its motion in closed form (the slip
+/// decays as `exp(-k t)`, docs/design/numerics.md "Exact motion"), the stiffness costs
+/// nothing and the step succeeds; the integrator's step budget still bounds the
+/// configurations it integrates (`tests/hardening.rs`).
 #[test]
 fn finding_stiff_parameter_never_returns() {
     // The change: settable index 18 (c_visc), value not plausible 00, special 00, random
@@ -200,7 +203,7 @@ fn finding_stiff_parameter_never_returns() {
     );
     assert_eq!(
         (stats.initialized, stats.steps, stats.refused_steps),
-        (1, 0, 1)
+        (1, 1, 0)
     );
 }
 

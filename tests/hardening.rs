@@ -2119,23 +2119,29 @@ fn many_instances_of_every_model_and_threads_agree_with_single_runs() {
 
 /// A legal step that would need endless work fails with a message in bounded time: a
 /// communication step of 1e300 s (the integrator follows the motion in steps relative to the
-/// time), a parameter that makes the model stiff beyond the explicit integrator (c_visc =
-/// 1e9 N.m.s/rad: a time constant of 1e-11 s), and an undamped tooth contact over an endless
-/// step (the exact solution in pieces of an eighth of a period).
+/// time; the closed-form motion of fixed friction gets there, beyond what floating point
+/// holds), a parameter that makes the model stiff beyond the explicit integrator (c_visc =
+/// 1e9 N.m.s/rad: a time constant of 1e-11 s, with a velocity-dependent friction table, which
+/// the integrator follows), and an undamped tooth contact over an endless step (the exact
+/// solution in pieces of an eighth of a period).
 #[test]
 fn a_step_that_would_never_end_fails_with_a_message() {
     let (cone, dog) = (ModelInfo::named("Cone"), ModelInfo::named("Dog"));
     type Endless<'a> = (&'a ModelInfo, &'a [(&'a str, Value)], f64, &'a str);
-    let cases: [Endless; 3] = [
+    let table = [
+        ("friction_model", Value::Integer(2)),
+        ("mu_static", Value::Real(0.45)),
+    ];
+    let cases: [Endless; 4] = [
         (
             &cone,
             &[("tau_B", Value::Real(100.0))],
             1e300,
-            "steps did not reach",
+            "output w_B became",
         ),
         (
             &cone,
-            &[("c_visc", Value::Real(1e9))],
+            &[table[0], table[1], ("c_visc", Value::Real(1e9))],
             0.01,
             "steps did not reach",
         ),
@@ -2150,9 +2156,17 @@ fn a_step_that_would_never_end_fails_with_a_message() {
             1e300,
             "pieces",
         ),
+        // Fixed friction with the stiff drag over an endless step: the closed-form motion has
+        // no step to shrink and reaches the end, beyond what floating point holds.
+        (
+            &cone,
+            &[("tau_B", Value::Real(100.0)), ("c_visc", Value::Real(1e9))],
+            1e300,
+            "output w_B became",
+        ),
     ];
-    for (m, values, h, needle) in cases {
-        let name = format!("hard-endless-{}-{h:e}", m.label);
+    for (i, (m, values, h, needle)) in cases.into_iter().enumerate() {
+        let name = format!("hard-endless-{i}-{}-{h:e}", m.label);
         let inst = Inst::new(m, &name);
         for &(variable, value) in values {
             assert_eq!(inst.set(m.vr(variable), value), OK, "{name} {variable}");

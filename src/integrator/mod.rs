@@ -135,6 +135,25 @@ pub trait Hybrid<const N: usize>: Rhs<N> {
     /// `(t, x)` and return its name; the rest of the step runs in it without events. An error
     /// (a table with `extrapolation_method = Error` left while deciding) fails the step.
     fn settle(&mut self, t: f64, x: &mut [f64; N]) -> Result<&'static str, StepError>;
+
+    /// The motion of the current mode from `(t0, x0)` in closed form, where the model knows it
+    /// (held inputs make the accelerations of a friction clutch constant, or exponential with
+    /// viscous drag): [`advance`] follows it instead of integrating, and locates the events on
+    /// it. `None` (the default) where only the right-hand side is known.
+    fn exact(&self, t0: f64, x0: [f64; N]) -> Option<Exact<impl Fn(f64) -> [f64; N]>> {
+        let _ = (t0, x0);
+        None::<Exact<fn(f64) -> [f64; N]>>
+    }
+}
+
+/// A mode's motion in closed form ([`Hybrid::exact`]).
+pub struct Exact<F> {
+    /// The state at a time from the start on.
+    pub flow: F,
+    /// How long from the start every indicator of the mode changes sign at most once along the
+    /// flow, so that a violation within it shows at its end (for a friction clutch: until the
+    /// slip passes zero, after which `|w|` turns).
+    pub span: f64,
 }
 
 /// Runs the event iteration at `t` until the mode holds, recording each mode change in
@@ -194,8 +213,10 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
     }
     let mut g0 = sys.indicators(*t, x);
     let budget = solver.accepted + MAX_STEPS_PER_ADVANCE;
+    // Pieces of closed-form motion count against the budget like integrator steps.
+    let mut pieces = 0;
     while *t < t_end {
-        if solver.accepted >= budget {
+        if solver.accepted + pieces >= budget {
             return Err(StepError::new(format!(
                 "integrator: {MAX_STEPS_PER_ADVANCE} steps did not reach t = {t_end} (now at \
                  t = {t}): the communication step is too long for the motion, or a parameter \
@@ -204,6 +225,25 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
                 t_end = Num(t_end),
                 t = Num(*t)
             )));
+        }
+        if let Some(piece) = exact_piece(&*sys, *t, *x, t_end, detect.then_some(&g0)) {
+            pieces += 1;
+            // The integrator's stored derivative belongs to another state now.
+            solver.restart();
+            match piece {
+                Piece::Event(te, xe) => {
+                    (*t, *x) = (te, xe);
+                    detect = event_iteration_or_guard(sys, *t, x, report)?;
+                    g0 = sys.indicators(*t, x);
+                }
+                Piece::End(t1, x1, g1) => {
+                    (*t, *x) = (t1, x1);
+                    if let Some(g1) = g1 {
+                        g0 = g1;
+                    }
+                }
+            }
+            continue;
         }
         let step = solver.step_towards(sys, *t, x, t_end)?;
         debug_assert!(step.t > *t, "every accepted step advances time");
@@ -219,10 +259,7 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
                 *x = dense.at(te);
                 *t = te;
                 solver.restart();
-                if !event_iteration(sys, *t, x, report)? {
-                    guard(sys, *t, x, report, "too many events in one step")?;
-                    detect = false;
-                }
+                detect = event_iteration_or_guard(sys, *t, x, report)?;
                 g0 = sys.indicators(*t, x);
                 continue;
             }
@@ -232,6 +269,56 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
         *x = step.x;
     }
     Ok(())
+}
+
+/// Where a piece of closed-form motion ends ([`exact_piece`]).
+enum Piece<const N: usize> {
+    /// At the first event within it: time and state.
+    Event(f64, [f64; N]),
+    /// At the end of the step or of the flow's span: time, state and, when events are
+    /// detected, the indicators there.
+    End(f64, [f64; N], Option<Indicators>),
+}
+
+/// Follows the closed-form motion of the mode from `(t, x)`, if the model knows it
+/// ([`Hybrid::exact`]), to `t_end` or the end of its span, and locates the first event on it
+/// when `g0` (the indicators at `t`) is given.
+fn exact_piece<S: Hybrid<N>, const N: usize>(
+    sys: &S,
+    t: f64,
+    x: [f64; N],
+    t_end: f64,
+    g0: Option<&Indicators>,
+) -> Option<Piece<N>> {
+    let exact = sys.exact(t, x)?;
+    // A piece shorter than the events' location tolerance would not advance time.
+    let span = exact.span.max(events::time_tolerance(t, t_end - t));
+    let t1 = if span < t_end - t { t + span } else { t_end };
+    let x1 = (exact.flow)(t1);
+    let Some(g0) = g0 else {
+        return Some(Piece::End(t1, x1, None));
+    };
+    let g1 = sys.indicators(t1, &x1);
+    let at = |s: f64| sys.indicators(s, &(exact.flow)(s));
+    Some(match events::first_crossing(t, g0, t1, &g1, at) {
+        Some((_, te)) => Piece::Event(te, (exact.flow)(te)),
+        None => Piece::End(t1, x1, Some(g1)),
+    })
+}
+
+/// The event iteration at a located event, and the chatter guard when it does not settle;
+/// `false` when the guard acted, so that events stay off for the rest of the step.
+fn event_iteration_or_guard<S: Hybrid<N>, const N: usize>(
+    sys: &mut S,
+    t: f64,
+    x: &mut [f64; N],
+    report: &mut StepReport,
+) -> Result<bool, StepError> {
+    if event_iteration(sys, t, x, report)? {
+        return Ok(true);
+    }
+    guard(sys, t, x, report, "too many events in one step")?;
+    Ok(false)
 }
 
 /// A hybrid system with its time, state and integrator: what a model keeps between

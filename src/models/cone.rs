@@ -11,7 +11,7 @@
 //! iteration (`Clutch::next_mode`), at the start of a step and at located events.
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::{self, Dopri5, Hybrid, Indicators, Rhs, Simulation, Transition};
+use crate::integrator::{self, Dopri5, Exact, Hybrid, Indicators, Rhs, Simulation, Transition};
 use crate::model_description::{DefaultExperiment, Description, ModelInfo};
 use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
@@ -794,6 +794,37 @@ impl Hybrid<NX> for Clutch {
 
     fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> Result<&'static str, integrator::StepError> {
         friction_clutch::settle(self, t, x)
+    }
+
+    /// Fixed friction coefficients and the normal force as a physical signal: with held inputs
+    /// the friction torque is constant in each mode, and the motion is known in closed form
+    /// ([`friction_clutch::motion`]); the temperature stays at its start (no thermal model).
+    fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
+        if !matches!(self.p.coefficients, Coefficients::Fixed { .. }) || self.p.linkage.is_some() {
+            return None;
+        }
+        let tau_k = match self.mode.clutch {
+            ClutchMode::Locked => 0.0,
+            _ => self.quantities(t0, &x0).tau_k,
+        };
+        let (motion, span) = friction_clutch::motion(
+            &self.p.shafts,
+            self.mode.clutch,
+            (self.u.tau_b, self.u.tau_f),
+            (tau_k, self.p.c_visc),
+            (x0[W_B], x0[W_F]),
+            self.p.w_tol,
+        );
+        let flow = move |t: f64| {
+            let m = motion.at(t - t0);
+            let mut x = x0;
+            (x[W_B], x[W_F]) = (m.w_base, m.w_follower);
+            x[PHI_B] += m.dphi_base;
+            x[PHI_F] += m.dphi_follower;
+            x[E_LOSS] += m.loss;
+            x
+        };
+        Some(Exact { flow, span })
     }
 }
 

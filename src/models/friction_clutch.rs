@@ -6,6 +6,7 @@
 
 use crate::integrator::{StepError, Transition};
 use crate::physics::friction::{self, ClutchMode, Contact};
+use crate::physics::shafts::{Motion, Shafts};
 use crate::variables::Num;
 
 use super::shared::HeldInputs;
@@ -103,4 +104,37 @@ pub fn settle<C: FrictionClutch<N>, const N: usize>(
     band(c, x);
     c.restart_linkage(t, x_e);
     Ok(c.friction_state().0.name())
+}
+
+/// The exact motion of a friction clutch in `mode` with held torques `tau_base`,
+/// `tau_follower`, a constant kinetic torque `tau_k` while slipping and viscous drag `c_visc`
+/// ([`Motion`]), and how long it may be followed as one piece of [`crate::integrator::Exact`]:
+/// until the slip has passed zero by half the velocity tolerance `w_tol`. Every indicator of
+/// [`friction::indicators`] changes sign at most once within that span (`|w|` turns at zero but
+/// does not reach `w_tol` again), and it ends beyond the zero crossing by far more than the
+/// rounding of the slip, so that the crossing shows at its end.
+pub fn motion(
+    shafts: &Shafts,
+    mode: ClutchMode,
+    (tau_base, tau_follower): (f64, f64),
+    (tau_k, c_visc): (f64, f64),
+    (w_base, w_follower): (f64, f64),
+    w_tol: f64,
+) -> (Motion, f64) {
+    if mode == ClutchMode::Locked {
+        let motion = Motion::locked(shafts, tau_base, tau_follower, w_base, w_follower);
+        return (motion, f64::INFINITY);
+    }
+    let s = mode.sign();
+    let motion = Motion::slipping(
+        shafts,
+        tau_base,
+        tau_follower,
+        -s * tau_k,
+        c_visc,
+        w_base,
+        w_follower,
+    );
+    let span = motion.slip_reaches(-s * 0.5 * w_tol);
+    (motion, span.unwrap_or(f64::INFINITY))
 }

@@ -15,7 +15,9 @@
 //! use `k_hard_stop` and `c_hard_stop`.
 
 use crate::instance::Experiment;
-use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
+use crate::integrator::{
+    Dopri5, Exact, Hybrid, Indicators, Rhs, Simulation, StepError, Transition,
+};
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
@@ -497,6 +499,37 @@ impl Hybrid<NX> for Clutch {
 
     fn settle(&mut self, t: f64, x: &mut [f64; NX]) -> Result<&'static str, StepError> {
         friction_clutch::settle(self, t, x)
+    }
+
+    /// A constant maximum torque and the position prescribed by `x_S`: with held inputs the
+    /// lever and so the friction torque are constant in each mode, and the motion is known in
+    /// closed form ([`friction_clutch::motion`]).
+    fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
+        if !matches!(self.p.max_torque, MaxTorque::Constant(_)) || self.p.port.is_some() {
+            return None;
+        }
+        let tau_k = match self.mode.clutch {
+            ClutchMode::Locked => 0.0,
+            _ => self.quantities(t0, &x0).tau_max,
+        };
+        let (motion, span) = friction_clutch::motion(
+            &self.p.shafts,
+            self.mode.clutch,
+            (self.u.tau_r, self.u.tau_h),
+            (tau_k, 0.0),
+            (x0[W_R], x0[W_H]),
+            self.p.w_tol,
+        );
+        let flow = move |t: f64| {
+            let m = motion.at(t - t0);
+            let mut x = x0;
+            (x[W_R], x[W_H]) = (m.w_base, m.w_follower);
+            x[PHI_R] += m.dphi_base;
+            x[PHI_H] += m.dphi_follower;
+            x[E_LOSS] += m.loss;
+            x
+        };
+        Some(Exact { flow, span })
     }
 }
 

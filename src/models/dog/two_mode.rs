@@ -8,8 +8,10 @@
 //! conserving angular momentum; the impact loss goes to `E_loss`.
 
 use crate::instance::Experiment;
-use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
-use crate::physics::shafts::Shafts;
+use crate::integrator::{
+    Dopri5, Exact, Hybrid, Indicators, Rhs, Simulation, StepError, Transition,
+};
+use crate::physics::shafts::{Motion, Shafts};
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shafts, start_speeds};
@@ -173,6 +175,29 @@ impl Hybrid<NX> for Clutch {
     /// One event at most per command: chatter cannot happen; keep the mode.
     fn settle(&mut self, _t: f64, _x: &mut [f64; NX]) -> Result<&'static str, StepError> {
         Ok(name(self.engaged))
+    }
+
+    /// Free shafts or locked ones at held torques: constant accelerations ([`Motion`]), and the
+    /// one indicator linear in time, so the whole step is one piece.
+    fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
+        let (shafts, (tau_r, tau_h)) = (&self.p.shafts, (self.u.tau_r, self.u.tau_h));
+        let motion = if self.engaged {
+            Motion::locked(shafts, tau_r, tau_h, x0[W_R], x0[W_H])
+        } else {
+            Motion::slipping(shafts, tau_r, tau_h, 0.0, 0.0, x0[W_R], x0[W_H])
+        };
+        let flow = move |t: f64| {
+            let m = motion.at(t - t0);
+            let mut x = x0;
+            (x[W_R], x[W_H]) = (m.w_base, m.w_follower);
+            x[PHI_R] += m.dphi_base;
+            x[PHI_H] += m.dphi_follower;
+            x
+        };
+        Some(Exact {
+            flow,
+            span: f64::INFINITY,
+        })
     }
 }
 
