@@ -796,16 +796,24 @@ impl Hybrid<NX> for Clutch {
         friction_clutch::settle(self, t, x)
     }
 
-    /// Fixed friction coefficients and the normal force as a physical signal: with held inputs
-    /// the friction torque is constant in each mode, and the motion is known in closed form
-    /// ([`friction_clutch::motion`]); the temperature stays at its start (no thermal model).
+    /// The normal force as a physical signal and either the clutch locked (the shafts at their
+    /// common acceleration whatever the friction model; a thermal mass heated by `Q_H` alone,
+    /// linearly in time) or fixed friction coefficients (no thermal model): with held inputs
+    /// the motion is known in closed form ([`friction_clutch::motion`]).
     fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
-        if !matches!(self.p.coefficients, Coefficients::Fixed { .. }) || self.p.linkage.is_some() {
+        let locked = self.mode.clutch == ClutchMode::Locked;
+        let fixed = matches!(self.p.coefficients, Coefficients::Fixed { .. });
+        if self.p.linkage.is_some() || !(locked || fixed) {
             return None;
         }
-        let tau_k = match self.mode.clutch {
-            ClutchMode::Locked => 0.0,
-            _ => self.quantities(t0, &x0).tau_k,
+        let (tau_k, heating) = if locked {
+            let heating = self
+                .p
+                .thermal
+                .map_or(0.0, |m| m.temperature_rate(0.0, self.u.q_h));
+            (0.0, heating)
+        } else {
+            (self.quantities(t0, &x0).tau_k, 0.0)
         };
         let (motion, span) = friction_clutch::motion(
             &self.p.shafts,
@@ -822,6 +830,7 @@ impl Hybrid<NX> for Clutch {
             x[PHI_B] += m.dphi_base;
             x[PHI_F] += m.dphi_follower;
             x[E_LOSS] += m.loss;
+            x[TEMP] += heating * (t - t0);
             x
         };
         Some(Exact { flow, span })

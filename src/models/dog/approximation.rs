@@ -501,16 +501,22 @@ impl Hybrid<NX> for Clutch {
         friction_clutch::settle(self, t, x)
     }
 
-    /// A constant maximum torque and the position prescribed by `x_S`: with held inputs the
-    /// lever and so the friction torque are constant in each mode, and the motion is known in
-    /// closed form ([`friction_clutch::motion`]).
+    /// The position prescribed by `x_S` and either the clutch locked (a thermal mass heated by
+    /// `Q_T` alone, linearly in time) or a constant maximum torque: with held inputs the lever
+    /// and so the friction torque are constant in each mode, and the motion is known in closed
+    /// form ([`friction_clutch::motion`]).
     fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
-        if !matches!(self.p.max_torque, MaxTorque::Constant(_)) || self.p.port.is_some() {
+        let locked = self.mode.clutch == ClutchMode::Locked;
+        let constant = matches!(self.p.max_torque, MaxTorque::Constant(_));
+        if self.p.port.is_some() || !(locked || constant) {
             return None;
         }
-        let tau_k = match self.mode.clutch {
-            ClutchMode::Locked => 0.0,
-            _ => self.quantities(t0, &x0).tau_max,
+        let (tau_k, heating) = match (&self.p.max_torque, locked) {
+            (MaxTorque::Thermal { mass, .. }, true) => {
+                (0.0, mass.temperature_rate(0.0, self.u.q_t))
+            }
+            (_, true) => (0.0, 0.0),
+            (_, false) => (self.quantities(t0, &x0).tau_max, 0.0),
         };
         let (motion, span) = friction_clutch::motion(
             &self.p.shafts,
@@ -527,6 +533,7 @@ impl Hybrid<NX> for Clutch {
             x[PHI_R] += m.dphi_base;
             x[PHI_H] += m.dphi_follower;
             x[E_LOSS] += m.loss;
+            x[TEMP] += heating * (t - t0);
             x
         };
         Some(Exact { flow, span })
