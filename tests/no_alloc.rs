@@ -1,16 +1,24 @@
-//! `fmi2DoStep` does not allocate (docs/design/numerics.md): a counting global allocator watches
-//! the instance's step path (input checks, mode decision, integration with events, outputs).
+//! The master loop does not allocate (docs/design/numerics.md): a counting global allocator
+//! watches the instance's step path (input checks, mode decision, integration with events,
+//! outputs) and, through the exported C functions of this crate, a co-simulation master's
+//! loop: `fmi2SetReal` of every Real input, `fmi2DoStep`, `fmi2GetReal`, `fmi2GetInteger` and
+//! `fmi2GetBoolean` of every output, for every model and configuration of its transmission.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use std::ffi::CString;
+use std::ptr;
 
+use clutch_fmu::fmi::api::*;
 use clutch_fmu::instance::lifecycle::Function;
 use clutch_fmu::instance::{Component, Instance, Model};
 use clutch_fmu::logging::Logger;
-use clutch_fmu::models::MODELS;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
-use clutch_fmu::variables::Value;
+use clutch_fmu::models::{MODELS, Registered};
+use clutch_fmu::variables::{BaseType, Causality, Value};
+use fmi_sys::fmi2::logger::callback_logger_handler;
+use fmi_sys::fmi2::*;
 
 struct Counting;
 
@@ -255,5 +263,134 @@ fn dog_do_step_allocates_nothing() {
             })
             .unwrap();
         assert!(engaged, "{ints:?}: engaged within 0.3 s");
+    }
+}
+
+/// A master's loop of `steps` steps through the exported functions, on a new instance of `m`
+/// with the Integer parameters `ints` set before initialization: each step sets every Real
+/// input to a value of its own (its start value and a triangle wave), steps, and gets every
+/// output of each base type. Returns the allocations counted in the loop and, after it, in a
+/// refused `fmi2GetReal` (an unknown value reference: its message is formatted).
+fn master_loop(m: &dyn Registered, ints: &[(&str, i32)], steps: usize) -> (usize, usize) {
+    let variables = m.variables();
+    let vr = |name: &str| -> u32 {
+        let v = variables.iter().find(|v| v.name == name);
+        v.unwrap_or_else(|| panic!("{}: no variable {name}", m.identifier()))
+            .value_reference
+    };
+    let of = |causality: Causality, base: BaseType| -> Vec<u32> {
+        variables
+            .iter()
+            .filter(|v| v.meta.causality == causality && v.meta.kind.base_type() == base)
+            .map(|v| v.value_reference)
+            .collect()
+    };
+    let inputs = of(Causality::Input, BaseType::Real);
+    let starts: Vec<f64> = inputs
+        .iter()
+        .map(|&r| match variables[r as usize].start {
+            Value::Real(x) => x,
+            other => panic!("a Real input starts at {other:?}"),
+        })
+        .collect();
+    let (reals, integers, booleans) = (
+        of(Causality::Output, BaseType::Real),
+        of(Causality::Output, BaseType::Integer),
+        of(Causality::Output, BaseType::Boolean),
+    );
+    assert!(!inputs.is_empty() && !reals.is_empty() && !integers.is_empty());
+    assert!(!booleans.is_empty(), "{}", m.identifier());
+    let mut u = vec![0.0; inputs.len()];
+    let mut r = vec![f64::NAN; reals.len()];
+    let mut i = vec![-1; integers.len()];
+    let mut b = vec![-1; booleans.len()];
+    let cb = fmi2CallbackFunctions {
+        logger: Some(callback_logger_handler),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::null_mut(),
+    };
+    let guid = CString::new(m.guid()).unwrap();
+    let what = format!("{} {ints:?}", m.identifier());
+    const OK: fmi2Status = fmi2Status_fmi2OK;
+    let h = 1e-3;
+    // SAFETY: valid strings, callbacks that outlive the instance, and arrays of the lengths
+    // passed, for a live instance freed at the end.
+    unsafe {
+        let c = fmi2Instantiate(
+            c"no-alloc".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null(), "{what}");
+        for &(name, value) in ints {
+            assert_eq!(fmi2SetInteger(c, &vr(name), 1, &value), OK, "{what}");
+        }
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), OK, "{what}");
+        let mut t = 0.0;
+        let n = allocations_in(|| {
+            for k in 0..steps {
+                let wave = (k % 20) as f64 / 10.0 - 1.0;
+                for (j, (x, start)) in u.iter_mut().zip(&starts).enumerate() {
+                    *x = start + 0.01 * start.abs().max(1.0) * wave * (j + 1) as f64;
+                }
+                assert_eq!(
+                    fmi2SetReal(c, inputs.as_ptr(), inputs.len(), u.as_ptr()),
+                    OK
+                );
+                assert_eq!(fmi2DoStep(c, t, h, 1), OK, "{what}: the step at t = {t}");
+                t += h;
+                assert_eq!(
+                    fmi2GetReal(c, reals.as_ptr(), reals.len(), r.as_mut_ptr()),
+                    OK
+                );
+                let s = fmi2GetInteger(c, integers.as_ptr(), integers.len(), i.as_mut_ptr());
+                assert_eq!(s, OK);
+                let s = fmi2GetBoolean(c, booleans.as_ptr(), booleans.len(), b.as_mut_ptr());
+                assert_eq!(s, OK);
+            }
+        });
+        assert!(r.iter().all(|x| x.is_finite()), "{what}: {r:?}");
+        assert!(b.iter().all(|&x| x == 0 || x == 1), "{what}: {b:?}");
+        let past = u32::try_from(variables.len()).unwrap();
+        let mut x = 0.0;
+        let refused = allocations_in(|| {
+            assert_eq!(fmi2GetReal(c, &past, 1, &mut x), fmi2Status_fmi2Error);
+        });
+        fmi2FreeInstance(c);
+        (n, refused)
+    }
+}
+
+#[test]
+fn a_master_loop_through_the_c_api_allocates_nothing() {
+    // Every registered model in its default configuration, the Dog with each torque
+    // transmission model and the Cone with each friction model.
+    type Case = (&'static dyn Registered, Vec<(&'static str, i32)>);
+    let mut cases: Vec<Case> = MODELS.iter().map(|&m| (m, vec![])).collect();
+    let cone = MODELS[0];
+    let dog = clutch_fmu::models::find(Dog::description().info.identifier).unwrap();
+    assert_eq!(cone.identifier(), Cone::description().info.identifier);
+    for model in 1..=4 {
+        cases.push((cone, vec![("friction_model", model)]));
+        cases.push((dog, vec![("torque_transmission_model", model)]));
+    }
+    for (m, ints) in cases {
+        let (n, refused) = master_loop(m, &ints, 300);
+        assert_eq!(
+            n,
+            0,
+            "{} {ints:?}: {n} allocations in 300 steps",
+            m.identifier()
+        );
+        // The counter sees the allocations of an error path, so the zero above can fail.
+        assert!(refused > 0, "{} {ints:?}", m.identifier());
     }
 }

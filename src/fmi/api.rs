@@ -5,6 +5,15 @@
 //! of `ffi::with_instance`; the rules live in [`crate::instance`]. Signatures use the
 //! bindgen types of the official headers (`fmi-sys`), and `tests/signatures.rs` checks each
 //! against its `fmi2XxxTYPE` typedef.
+//!
+//! The getters and setters, called for every input and output at every step, pass the arrays
+//! to the instance as they are (no copy, no call per value). A getter may be given a value
+//! array that overlaps its reference array (an importer reading in place): C allows it, so no
+//! `&mut` slice of the values is ever formed (it would alias the references, which is
+//! undefined behaviour in Rust). The references are checked through a shared slice while
+//! nothing is written, and the values are then written through raw pointers, each reference
+//! read just before, in an order in which no value lands on a reference not yet read
+//! ([`write_each`]).
 
 #![allow(non_snake_case)]
 
@@ -17,9 +26,10 @@ use fmi_sys::fmi2::*;
 use super::ffi::{self, c_str, required, slice, slice_mut, with_instance};
 use super::logger;
 use crate::instance::lifecycle::Function;
+use crate::instance::{Component, Outcome};
 use crate::logging::Logger;
 use crate::logging::{Category, Status};
-use crate::variables::Value;
+use crate::variables::Scalar;
 
 /// Turns an argument conversion error into a logged `fmi2Error` of `$f`.
 macro_rules! arg {
@@ -285,27 +295,94 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 // ---------------------------------------------------------------------------------------------
 // Getting and setting variable values (FMI 2.0 section 2.1.7)
 
-/// Shared body of the numeric getters.
+/// Shared body of the numeric getters: the checks of the instance, then `value[i]` from
+/// `vr[i]` for every `i` ([`write_each`]), each a few loads and a store.
 ///
 /// # Safety
-/// `vr` and `value` hold `nvr` elements.
-unsafe fn get_values<T>(
+/// `vr` and `value` hold `nvr` elements, aligned for their types; they may overlap.
+unsafe fn get_values<T: Scalar, C>(
     c: fmi2Component,
     f: Function,
     vr: *const fmi2ValueReference,
     nvr: usize,
-    value: *mut T,
-    convert: impl Fn(Value) -> T,
+    value: *mut C,
+    convert: impl Fn(T) -> C,
 ) -> fmi2Status {
+    let body = move |comp: &mut dyn Component| {
+        // The references as a slice for the checks, while nothing is written: it is not used
+        // after them, so it may share memory with `value`. No reference to `value` is ever
+        // formed (it would alias this one's memory).
+        // SAFETY: the caller's contract: `nvr` elements at `vr`.
+        let refs = arg!(comp, f, unsafe { slice(vr, nvr, "vr") });
+        let out = arg!(comp, f, ffi::array_mut(value, nvr, "value"));
+        let values = comp.readable(f, refs)?;
+        // SAFETY: the caller's contract: `nvr` elements at `vr` and `out`, aligned; no
+        // reference to either exists any more.
+        unsafe {
+            write_each(vr, nvr, out, |r| {
+                // Checked above, and read before anything was written over it.
+                convert(values.read(r).expect("a checked value reference"))
+            });
+        }
+        Ok(Status::Ok)
+    };
     // SAFETY: the caller's contract.
-    unsafe {
-        with_instance(c, f, |comp| {
-            // The references are copied before any value is written: an importer may pass
-            // overlapping arrays (reading in place), and the two slices must not alias.
-            let vr = arg!(comp, f, slice(vr, nvr, "vr")).to_vec();
-            let out = arg!(comp, f, slice_mut(value, nvr, "value"));
-            comp.get(f, &vr, &mut |i, v| out[i] = convert(v))
-        })
+    unsafe { with_instance(c, f, body) }
+}
+
+/// `value[i] = read(vr[i])` for every `i < n`, through the raw pointers, in an order in
+/// which every reference is read before a value is written over it: what copying `vr` before
+/// writing anything would give, without the copy (an importer may pass overlapping arrays,
+/// reading in place). Arrays apart, the order is `0, 1, .., n - 1`.
+///
+/// With `k = size_of::<C>() / 4` and `vr + 4 e` the address of `value` (`e` a whole number:
+/// both arrays are aligned to 4 bytes), value `i` covers the references `e + k i` to
+/// `e + k i + k - 1`; each of them other than `i` itself (read just before) must come
+/// earlier in the order. For `k = 1` that is every reference after `i` when `e > 0` (so the
+/// order runs backwards) and before it when `e < 0` (forwards). For `k = 2` the references
+/// under value `i` are all at least `i` when `i >= -e` and all at most `i` when `i < -e`, and
+/// each part covers only its own: `max(-e, 0)..n` backwards, then `0..max(-e, 0)` forwards
+/// ([`backward_from`]). The test `overlapping_arrays_read_as_if_vr_were_copied_first` runs
+/// every overlap of short arrays.
+///
+/// # Safety
+/// `vr` holds `n` readable `u32` and `value` `n` writable `C`, both aligned; no reference to
+/// either array exists during the call.
+#[inline]
+unsafe fn write_each<C>(vr: *const u32, n: usize, value: *mut C, mut read: impl FnMut(u32) -> C) {
+    let split = backward_from(vr.addr(), value.addr(), n, size_of::<C>());
+    let mut one = |i: usize| {
+        // SAFETY: `i < n`, so both elements are in the arrays (the caller's contract); the
+        // order makes `vr[i]` not yet written over.
+        let r = unsafe { vr.add(i).read() };
+        let x = read(r);
+        // SAFETY: as above; a raw write, as no reference to the memory exists.
+        unsafe { value.add(i).write(x) };
+    };
+    for i in (split..n).rev() {
+        one(i);
+    }
+    for i in 0..split {
+        one(i);
+    }
+}
+
+/// The order of [`write_each`] for `n` references at address `vr` and `n` values of `size`
+/// bytes (4 or 8) at address `value`: indices `split..n` from the last down, then `0..split`
+/// from the first up; `split` is returned.
+fn backward_from(vr: usize, value: usize, n: usize, size: usize) -> usize {
+    assert!(size == 4 || size == 8, "a value of 4 or 8 bytes");
+    let ref_bytes = 4 * n;
+    if value >= vr + ref_bytes || vr >= value + size * n {
+        return n; // apart: forwards
+    }
+    if value >= vr {
+        // e >= 0: backwards, except in place (e = 0) with values as large as references.
+        if size == 4 && value == vr { n } else { 0 }
+    } else {
+        // e < 0.
+        let minus_e = (vr - value) / 4;
+        if size == 4 { n } else { minus_e.min(n) }
     }
 }
 
@@ -313,42 +390,21 @@ unsafe fn get_values<T>(
 ///
 /// # Safety
 /// `vr` and `value` hold `nvr` elements.
-unsafe fn set_values<T: Copy>(
+unsafe fn set_values<T>(
     c: fmi2Component,
     f: Function,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const T,
-    convert: impl Fn(T) -> Value,
+    set: impl FnOnce(&mut dyn Component, &[u32], &[T]) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
     unsafe {
-        with_instance(c, f, |comp| {
+        with_instance(c, f, move |comp| {
             let vr = arg!(comp, f, slice(vr, nvr, "vr"));
             let values = arg!(comp, f, slice(value, nvr, "value"));
-            comp.set(f, vr, &|i| convert(values[i]))
+            set(comp, vr, values)
         })
-    }
-}
-
-fn as_real(v: Value) -> fmi2Real {
-    match v {
-        Value::Real(x) => x,
-        _ => unreachable!("base type checked"),
-    }
-}
-
-fn as_integer(v: Value) -> fmi2Integer {
-    match v {
-        Value::Integer(x) => x,
-        _ => unreachable!("base type checked"),
-    }
-}
-
-fn as_boolean(v: Value) -> fmi2Boolean {
-    match v {
-        Value::Boolean(x) => boolean(x),
-        _ => unreachable!("base type checked"),
     }
 }
 
@@ -364,7 +420,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { get_values(c, Function::GetReal, vr, nvr, value, as_real) }
+    unsafe { get_values(c, Function::GetReal, vr, nvr, value, |x: f64| x) }
 }
 
 /// `fmi2GetInteger` (Integer and Enumeration variables).
@@ -379,7 +435,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { get_values(c, Function::GetInteger, vr, nvr, value, as_integer) }
+    unsafe { get_values(c, Function::GetInteger, vr, nvr, value, |x: i32| x) }
 }
 
 /// `fmi2GetBoolean`.
@@ -394,7 +450,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { get_values(c, Function::GetBoolean, vr, nvr, value, as_boolean) }
+    unsafe { get_values(c, Function::GetBoolean, vr, nvr, value, boolean) }
 }
 
 /// `fmi2GetString`: these FMUs have no String variables.
@@ -431,7 +487,11 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { set_values(c, Function::SetReal, vr, nvr, value, Value::Real) }
+    unsafe {
+        set_values(c, Function::SetReal, vr, nvr, value, |c, r, v| {
+            c.set_reals(r, v)
+        })
+    }
 }
 
 /// `fmi2SetInteger` (Integer and Enumeration variables).
@@ -446,7 +506,11 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { set_values(c, Function::SetInteger, vr, nvr, value, Value::Integer) }
+    unsafe {
+        set_values(c, Function::SetInteger, vr, nvr, value, |c, r, v| {
+            c.set_integers(r, v)
+        })
+    }
 }
 
 /// `fmi2SetBoolean`: any nonzero value is true.
@@ -462,8 +526,8 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
     unsafe {
-        set_values(c, Function::SetBoolean, vr, nvr, value, |b| {
-            Value::Boolean(flag(b))
+        set_values(c, Function::SetBoolean, vr, nvr, value, |c, r, v| {
+            c.set_booleans(r, v)
         })
     }
 }
@@ -1079,5 +1143,164 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
             arg!(comp, f, required(value, "value"));
             Err(not_provided(comp, f, s))
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Reference and value arrays that overlap, through the exported getters: every value is
+    //! the one of the reference as the importer passed it, as if the references were copied
+    //! before anything is written.
+
+    use super::*;
+    use crate::models::MODELS;
+    use crate::variables::{BaseType, Causality};
+
+    /// Words of the shared buffer: room for every placement of the arrays below.
+    const WORDS: usize = 24;
+    /// Longest arrays tried.
+    const LONGEST: usize = 9;
+
+    /// An instance of the first model in initialization mode, every Real and Integer that is
+    /// not an output set to a value of its own (`1000 + vr`); those value references, by type.
+    fn instance(cb: &fmi2CallbackFunctions) -> (fmi2Component, Vec<u32>, Vec<u32>) {
+        let m = MODELS[0];
+        let guid = std::ffi::CString::new(m.guid()).unwrap();
+        let not_outputs = |base: BaseType| -> Vec<u32> {
+            m.variables()
+                .into_iter()
+                .filter(|v| {
+                    v.meta.causality != Causality::Output && v.meta.kind.base_type() == base
+                })
+                .map(|v| v.value_reference)
+                .collect()
+        };
+        let (reals, ints) = (not_outputs(BaseType::Real), not_outputs(BaseType::Integer));
+        // SAFETY: valid strings and callbacks that outlive the instance; arrays of the lengths
+        // passed.
+        unsafe {
+            let c = fmi2Instantiate(
+                c"overlap".as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                ptr::null(),
+                cb,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!(
+                fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+                fmi2Status_fmi2OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+            let x: Vec<f64> = reals.iter().map(|&r| 1000.0 + f64::from(r)).collect();
+            let s = fmi2SetReal(c, reals.as_ptr(), reals.len(), x.as_ptr());
+            assert_eq!(s, fmi2Status_fmi2OK);
+            let k: Vec<i32> = ints.iter().map(|&r| 1000 + r as i32).collect();
+            let s = fmi2SetInteger(c, ints.as_ptr(), ints.len(), k.as_ptr());
+            assert_eq!(s, fmi2Status_fmi2OK);
+            (c, reals, ints)
+        }
+    }
+
+    /// Every placement of `n <= LONGEST` references and `n` values of `C` in one buffer:
+    /// `get` reads `value[i]` for `vr[i]`; each must be `expected(vr[i])` of the references
+    /// written there first.
+    fn every_overlap<C: Copy + PartialEq + std::fmt::Debug>(
+        list: &[u32],
+        expected: impl Fn(u32) -> C,
+        get: impl Fn(*const u32, usize, *mut C) -> fmi2Status,
+    ) {
+        let mut buffer = [0u64; WORDS];
+        let bytes = buffer.as_mut_ptr().cast::<u8>();
+        let size = size_of::<C>();
+        let mut overlapping = 0;
+        for n in 0..=LONGEST {
+            for a in 0..=(8 * WORDS - 4 * n) / 4 {
+                for b in 0..=(8 * WORDS - size * n) / size {
+                    let refs: Vec<u32> =
+                        (0..n).map(|i| list[(7 * i + a + b) % list.len()]).collect();
+                    // SAFETY: both arrays lie in `buffer` (the bounds of `a` and `b`), aligned
+                    // (4 bytes from an 8-byte aligned start, `size` bytes); only raw pointers
+                    // from `bytes` touch it.
+                    unsafe {
+                        let vr = bytes.add(4 * a).cast::<u32>();
+                        let value = bytes.add(size * b).cast::<C>();
+                        for (i, &r) in refs.iter().enumerate() {
+                            vr.add(i).write(r);
+                        }
+                        assert_eq!(get(vr, n, value), fmi2Status_fmi2OK, "n {n}, a {a}, b {b}");
+                        for (i, &r) in refs.iter().enumerate() {
+                            assert_eq!(
+                                value.add(i).read(),
+                                expected(r),
+                                "n {n}, a {a}, b {b}, i {i}"
+                            );
+                        }
+                    }
+                    let (vr_bytes, value_bytes) = (4 * a..4 * (a + n), size * b..size * (b + n));
+                    overlapping += usize::from(
+                        vr_bytes.start < value_bytes.end && value_bytes.start < vr_bytes.end,
+                    );
+                }
+            }
+        }
+        assert!(overlapping > 1000, "{overlapping} overlapping placements");
+    }
+
+    #[test]
+    fn overlapping_arrays_read_as_if_vr_were_copied_first() {
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: ptr::null_mut(),
+        };
+        let (c, reals, ints) = instance(&cb);
+        every_overlap(
+            &reals,
+            |r| 1000.0 + f64::from(r),
+            // SAFETY: a live instance; the arrays as `every_overlap` places them.
+            |vr, n, value| unsafe { fmi2GetReal(c, vr, n, value) },
+        );
+        every_overlap(
+            &ints,
+            |r| 1000 + r as i32,
+            // SAFETY: as above.
+            |vr, n, value| unsafe { fmi2GetInteger(c, vr, n, value) },
+        );
+        // SAFETY: a live instance, not used afterwards.
+        unsafe { fmi2FreeInstance(c) };
+    }
+
+    #[test]
+    fn the_order_reads_each_reference_before_a_value_covers_it() {
+        // The rule of `write_each`, checked by simulation for every distance between the arrays:
+        // positions written so far must not cover a reference still to be read.
+        for size in [4usize, 8] {
+            for n in 0..12usize {
+                for e in -(3 * n as isize) - 2..=(2 * n as isize) + 2 {
+                    let vr = 1000usize;
+                    let value = vr.wrapping_add_signed(4 * e);
+                    let split = backward_from(vr, value, n, size);
+                    let order = (split..n).rev().chain(0..split);
+                    let mut read = vec![false; n];
+                    for i in order {
+                        read[i] = true;
+                        // Value i covers bytes [value + size i, value + size (i + 1)).
+                        let (from, to) = (value + size * i, value + size * (i + 1));
+                        for (j, done) in read.iter().enumerate() {
+                            let at = vr + 4 * j;
+                            assert!(
+                                *done || at + 4 <= from || at >= to,
+                                "size {size}, n {n}, e {e}: value {i} covers reference {j}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -223,12 +223,23 @@ pub unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, arg: &str) -> Result<&'a
     if len == 0 {
         return Ok(&mut []);
     }
+    let ptr = array_mut(ptr, len, arg)?;
+    // SAFETY: the caller's contract; `ptr` is non-NULL and `len` is bounded.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+}
+
+/// The checks of [`slice_mut`] without forming a reference, for an output array that may
+/// overlap an input array of the same call: `ptr` back (NULL only when `len` is 0), or the
+/// message naming the argument.
+pub fn array_mut<T>(ptr: *mut T, len: usize, arg: &str) -> Result<*mut T, String> {
+    if len == 0 {
+        return Ok(ptr);
+    }
     check_len(len, arg)?;
     if ptr.is_null() {
         return Err(format!("{arg} is NULL but its length is {len}"));
     }
-    // SAFETY: the caller's contract; `ptr` is non-NULL and `len` is bounded.
-    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+    Ok(ptr)
 }
 
 /// A C string argument as UTF-8: `None` for NULL.

@@ -2,6 +2,13 @@
 //! behind the FMI calls. [`crate::fmi`] turns C arguments into Rust values and calls the
 //! [`Component`] methods here; this module enforces the calling sequence, the variable rules
 //! and the messages, and the model ([`Model`]) does the physics.
+//!
+//! The getters and setters run for every input and output of every communication step, so
+//! their rules cost a table lookup and a bit test per value reference
+//! ([`VariableTable::check`], against the base types and roles the call admits in the current
+//! state), and the values are read and written by offset ([`Values`],
+//! [`VariableTable::write`]); a message, which names the variable, is built only when a
+//! reference is refused. Nothing on their success path allocates (`tests/no_alloc.rs`).
 
 pub mod lifecycle;
 pub mod snapshot;
@@ -14,7 +21,9 @@ use serde::de::DeserializeOwned;
 use crate::integrator::StepReport;
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
-use crate::variables::{BaseType, Causality, Num, Slot, Value, Variability};
+use crate::variables::{
+    Access, Accesses, Causality, Num, Role, Roles, Scalar, Slot, Value, Values, VariableTable,
+};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
 
@@ -200,9 +209,21 @@ pub trait Component {
     /// String value reference never passes the check.
     fn get(&mut self, function: Function, vr: &[u32], out: &mut dyn FnMut(usize, Value))
     -> Outcome;
+    /// `fmi2Get*` as the C boundary calls it: the checks of [`Component::get`] (and, in
+    /// initialization mode, the outputs computed if `vr` names one), then the variables to
+    /// read each value from, by value reference and type ([`Values::read`]): a few loads per
+    /// value, no call per value.
+    fn readable(&mut self, function: Function, vr: &[u32]) -> Result<Values<'_>, Status>;
     /// `fmi2Set*`: checks every value reference (exists, base type, settable now), then sets
     /// the values; a tunable parameter change is validated first and rejected as a whole.
     fn set(&mut self, function: Function, vr: &[u32], value: &dyn Fn(usize) -> Value) -> Outcome;
+    /// `fmi2SetReal`, as [`Component::set`] with the values in an array.
+    fn set_reals(&mut self, vr: &[u32], value: &[f64]) -> Outcome;
+    /// `fmi2SetInteger`, as [`Component::set`] with the values in an array.
+    fn set_integers(&mut self, vr: &[u32], value: &[i32]) -> Outcome;
+    /// `fmi2SetBoolean`, as [`Component::set`] with the values as C passes them (`fmi2Boolean`,
+    /// an `int`): any nonzero value is true.
+    fn set_booleans(&mut self, vr: &[u32], value: &[i32]) -> Outcome;
 
     fn do_step(&mut self, t: f64, h: f64) -> Outcome;
     fn last_successful_time(&self) -> f64;
@@ -229,6 +250,9 @@ pub type StateBox = Box<dyn Any + Send>;
 /// One instance of model `M`. Everything but the logger is plain data.
 pub struct Instance<M: Model> {
     log: Logger,
+    /// The model's variable table (`M::description().table`), held to skip the lazy static's
+    /// check on every access.
+    table: &'static VariableTable<M::Vars>,
     state: State,
     vars: M::Vars,
     experiment: Experiment,
@@ -241,6 +265,7 @@ impl<M: Model> Instance<M> {
     pub fn new(log: Logger) -> Instance<M> {
         Instance {
             log,
+            table: &M::description().table,
             state: State::Instantiated,
             vars: M::Vars::default(),
             experiment: Experiment::default(),
@@ -269,55 +294,172 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn table(&self) -> &'static crate::variables::VariableTable<M::Vars> {
-        &M::description().table
+    fn table(&self) -> &'static VariableTable<M::Vars> {
+        self.table
     }
 
-    /// Checks that `vr` exists, has base type `base`, and (when setting) may be set now.
-    fn check_vr(&self, vr: u32, base: BaseType, setting: bool) -> Result<(), String> {
+    /// Refuses value reference `vr` of `function`, whose access is `access` (`None`: no such
+    /// variable), as [`VariableTable::check`] found: logs the message naming the variable and
+    /// the rule, and returns `fmi2Error`.
+    #[cold]
+    #[inline(never)]
+    fn refuse(
+        &mut self,
+        function: Function,
+        vr: u32,
+        access: Option<Access>,
+        setting: bool,
+    ) -> Status {
+        let message = self.refusal(function, vr, access, setting);
+        self.fail(function, &message)
+    }
+
+    fn refusal(
+        &self,
+        function: Function,
+        vr: u32,
+        access: Option<Access>,
+        setting: bool,
+    ) -> String {
+        let base = function.base_type().expect("a getter or setter");
         let table = self.table();
-        let Some(field) = table.field(vr) else {
-            return Err(format!(
+        let Some(access) = access else {
+            return format!(
                 "value reference {vr} does not exist (this FMU has value references 0 to {})",
                 table.len() - 1
-            ));
+            );
         };
         let name = table.name(vr).unwrap_or_default();
-        let actual = field.meta.kind.base_type();
+        let actual = access.base;
         if actual != base {
             let verb = if setting { "Set" } else { "Get" };
-            return Err(format!(
+            return format!(
                 "value reference {vr} is {name}, a variable of type {}; use fmi2{verb}{} for it",
                 actual.name(),
                 actual.name()
-            ));
+            );
         }
-        if !setting {
-            return Ok(());
+        if access.role == Role::Output {
+            return format!("{name} (value reference {vr}) is an output and cannot be set");
         }
-        let allowed = match (field.meta.causality, field.meta.variability, self.state) {
-            (Causality::Output, _, _) => {
-                return Err(format!(
-                    "{name} (value reference {vr}) is an output and cannot be set"
-                ));
-            }
-            (_, _, State::Instantiated | State::InitializationMode) => true,
-            (Causality::Input, _, State::StepComplete) => true,
-            (Causality::Parameter, Variability::Tunable, State::StepComplete) => true,
-            _ => false,
+        format!(
+            "{name} (value reference {vr}) is a fixed parameter: it can be set only before \
+             fmi2ExitInitializationMode, not in state {}",
+            self.state
+        )
+    }
+
+    /// Refuses a call that is not allowed in the current state (out of line: the allowed
+    /// call, on every call of the master loop, pays nothing for the message).
+    #[cold]
+    #[inline(never)]
+    fn refuse_call(&mut self, function: Function) -> Status {
+        if self.state == State::Fatal {
+            self.log.log(
+                Status::Fatal,
+                Category::StatusError,
+                &format!(
+                    "{}: the instance is unusable after a fatal error; only fmi2FreeInstance \
+                     may be called",
+                    function.name()
+                ),
+            );
+            return Status::Fatal;
+        }
+        let allowed = function.allowed_in().list();
+        let rule = if allowed.is_empty() {
+            "it is allowed in no state: fmi2DoStep is synchronous, so no step is ever in \
+             progress"
+                .to_owned()
+        } else {
+            format!("it is allowed in {}", allowed.join(", "))
         };
-        if !allowed {
-            return Err(format!(
-                "{name} (value reference {vr}) is a fixed parameter: it can be set only before \
-                 fmi2ExitInitializationMode, not in state {}",
-                self.state
-            ));
+        self.fail(
+            function,
+            &format!("illegal call in state {}; {rule}", self.state),
+        )
+    }
+
+    /// The checks of a getter (every value reference exists and has the getter's base type);
+    /// the outputs computed first in initialization mode.
+    #[inline(always)]
+    fn check_get(&mut self, function: Function, vr: &[u32]) -> Outcome {
+        let base = function.base_type().expect("a getter");
+        let met = self
+            .table
+            .check(vr, Accesses::of(base, ANY_ROLE))
+            .map_err(|(r, access)| self.refuse(function, r, access, false))?;
+        let reads_outputs = met.any_role(Roles::NONE.with(Role::Output));
+        if self.state == State::InitializationMode && reads_outputs {
+            self.preview_outputs().map_err(|m| {
+                self.fail(function, &format!("outputs cannot be computed yet: {m}"))
+            })?;
         }
-        Ok(())
+        Ok(Status::Ok)
+    }
+
+    /// A setter: checks every value reference, then writes value `i` into `vr[i]` with
+    /// `write`, which returns `None` only for a value reference that did not pass the checks.
+    fn set_with(
+        &mut self,
+        function: Function,
+        vr: &[u32],
+        mut write: impl FnMut(&mut M::Vars, usize, u32) -> Option<()>,
+    ) -> Outcome {
+        let base = function.base_type().expect("a setter");
+        let met = self
+            .table
+            .check(vr, Accesses::of(base, settable_in(self.state)))
+            .map_err(|(r, access)| self.refuse(function, r, access, true))?;
+        if self.state == State::StepComplete && met.any_role(PARAMETERS) {
+            return self.retune_with(function, vr, write);
+        }
+        for (i, &r) in vr.iter().enumerate() {
+            write(&mut self.vars, i, r).expect("checked above");
+        }
+        Ok(Status::Ok)
+    }
+
+    /// A change of tunable parameters between steps: made on a copy of the variables, which
+    /// the model validates, and taken as a whole. Out of line, as the copy would take the
+    /// setters' stack frame from a few words to kilobytes.
+    #[inline(never)]
+    fn retune_with(
+        &mut self,
+        function: Function,
+        vr: &[u32],
+        mut write: impl FnMut(&mut M::Vars, usize, u32) -> Option<()>,
+    ) -> Outcome {
+        let mut next = self.vars.clone();
+        for (i, &r) in vr.iter().enumerate() {
+            write(&mut next, i, r).expect("checked above");
+        }
+        let model = self.model.as_mut().expect("a model exists in StepComplete");
+        if let Err(m) = model.retune(&next) {
+            return Err(self.fail(function, &format!("rejected, nothing changed: {m}")));
+        }
+        self.vars = next;
+        Ok(Status::Ok)
+    }
+
+    /// A typed setter: the values in an array, converted by `convert`.
+    fn set_array<C: Copy, T: Scalar>(
+        &mut self,
+        function: Function,
+        vr: &[u32],
+        value: &[C],
+        convert: impl Fn(C) -> T,
+    ) -> Outcome {
+        let table = self.table();
+        self.set_with(function, vr, |vars, i, r| {
+            table.write(vars, r, convert(value[i]))
+        })
     }
 
     /// Outputs as they would be after initialization with the current values (reading outputs
-    /// during initialization mode).
+    /// during initialization mode). Out of line: the model it makes would take the getters'
+    /// stack frame from a few words to kilobytes.
+    #[inline(never)]
     fn preview_outputs(&mut self) -> Result<(), String> {
         self.check_inputs()?;
         let model = M::initialize(&self.vars, &self.experiment, &mut StepReport::default())?;
@@ -411,30 +553,7 @@ impl<M: Model> Component for Instance<M> {
         if function.allowed_in().contains(self.state) {
             return Ok(());
         }
-        if self.state == State::Fatal {
-            self.log.log(
-                Status::Fatal,
-                Category::StatusError,
-                &format!(
-                    "{}: the instance is unusable after a fatal error; only fmi2FreeInstance \
-                     may be called",
-                    function.name()
-                ),
-            );
-            return Err(Status::Fatal);
-        }
-        let allowed = function.allowed_in().list();
-        let rule = if allowed.is_empty() {
-            "it is allowed in no state: fmi2DoStep is synchronous, so no step is ever in \
-             progress"
-                .to_owned()
-        } else {
-            format!("it is allowed in {}", allowed.join(", "))
-        };
-        Err(self.fail(
-            function,
-            &format!("illegal call in state {}; {rule}", self.state),
-        ))
+        Err(self.refuse_call(function))
     }
 
     fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
@@ -534,21 +653,7 @@ impl<M: Model> Component for Instance<M> {
         vr: &[u32],
         out: &mut dyn FnMut(usize, Value),
     ) -> Outcome {
-        let base = function.base_type().expect("a getter");
-        for &r in vr {
-            self.check_vr(r, base, false)
-                .map_err(|m| self.fail(function, &m))?;
-        }
-        let reads_outputs = vr.iter().any(|&r| {
-            self.table()
-                .field(r)
-                .is_some_and(|f| f.meta.causality == Causality::Output)
-        });
-        if self.state == State::InitializationMode && reads_outputs {
-            self.preview_outputs().map_err(|m| {
-                self.fail(function, &format!("outputs cannot be computed yet: {m}"))
-            })?;
-        }
+        self.check_get(function, vr)?;
         let table = self.table();
         for (i, &r) in vr.iter().enumerate() {
             out(i, table.get(&self.vars, r).expect("checked above"));
@@ -556,32 +661,26 @@ impl<M: Model> Component for Instance<M> {
         Ok(Status::Ok)
     }
 
+    fn readable(&mut self, function: Function, vr: &[u32]) -> Result<Values<'_>, Status> {
+        self.check_get(function, vr)?;
+        Ok(self.table().values(&self.vars))
+    }
+
     fn set(&mut self, function: Function, vr: &[u32], value: &dyn Fn(usize) -> Value) -> Outcome {
-        let base = function.base_type().expect("a setter");
-        for &r in vr {
-            self.check_vr(r, base, true)
-                .map_err(|m| self.fail(function, &m))?;
-        }
         let table = self.table();
-        let tunes = self.state == State::StepComplete
-            && vr.iter().any(|&r| {
-                table
-                    .field(r)
-                    .is_some_and(|f| f.meta.causality == Causality::Parameter)
-            });
-        let mut next = if tunes { Some(self.vars.clone()) } else { None };
-        let target = next.as_mut().unwrap_or(&mut self.vars);
-        for (i, &r) in vr.iter().enumerate() {
-            table.set(target, r, value(i)).expect("checked above");
-        }
-        if let Some(next) = next {
-            let model = self.model.as_mut().expect("a model exists in StepComplete");
-            if let Err(m) = model.retune(&next) {
-                return Err(self.fail(function, &format!("rejected, nothing changed: {m}")));
-            }
-            self.vars = next;
-        }
-        Ok(Status::Ok)
+        self.set_with(function, vr, |vars, i, r| table.set(vars, r, value(i)))
+    }
+
+    fn set_reals(&mut self, vr: &[u32], value: &[f64]) -> Outcome {
+        self.set_array(Function::SetReal, vr, value, |x: f64| x)
+    }
+
+    fn set_integers(&mut self, vr: &[u32], value: &[i32]) -> Outcome {
+        self.set_array(Function::SetInteger, vr, value, |x: i32| x)
+    }
+
+    fn set_booleans(&mut self, vr: &[u32], value: &[i32]) -> Outcome {
+        self.set_array(Function::SetBoolean, vr, value, |b: i32| b != 0)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Outcome {
@@ -700,6 +799,29 @@ impl<M: Model> Component for Instance<M> {
         let s = snapshot::deserialize::<M>(bytes, &M::description().guid)
             .map_err(|m| self.fail(f, &format!("the serialized state is rejected: {m}")))?;
         Ok(Box::new(s))
+    }
+}
+
+const ANY_ROLE: Roles = Roles::NONE
+    .with(Role::Output)
+    .with(Role::Input)
+    .with(Role::FixedParameter)
+    .with(Role::TunableParameter);
+const PARAMETERS: Roles = Roles::NONE
+    .with(Role::FixedParameter)
+    .with(Role::TunableParameter);
+
+/// The roles `fmi2Set*` may set in `state` (FMI 2.0 section 4.2.4): anything but outputs
+/// before `fmi2ExitInitializationMode`, inputs and tunable parameters between steps. The
+/// setters are allowed in no other state.
+fn settable_in(state: State) -> Roles {
+    match state {
+        State::Instantiated | State::InitializationMode => Roles::NONE
+            .with(Role::Input)
+            .with(Role::FixedParameter)
+            .with(Role::TunableParameter),
+        State::StepComplete => Roles::NONE.with(Role::Input).with(Role::TunableParameter),
+        _ => Roles::NONE,
     }
 }
 

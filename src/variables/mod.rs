@@ -11,11 +11,27 @@
 //! FMI 2.0 has no array variables, so a `[f64; 10]` field becomes ten scalar variables named with
 //! the structured naming convention, `name[1]` .. `name[10]`, and a `[[f64; 10]; 10]` field
 //! becomes `name[i,j]` in row-major order (FMI 2.0 section 2.2.9).
+//!
+//! # Access by value reference
+//!
+//! `fmi2Get*` and `fmi2Set*` run every communication step for every input and output, so a
+//! value reference is turned into its value with a few loads and a branch: the table holds,
+//! per value reference, its base type, its [`Role`] and the byte offset of its scalar in the
+//! struct, and [`VariableTable::read`], [`VariableTable::write`] and [`Values::read`] read or
+//! write the scalar there (no call through the field's `slot`, no [`Value`] in between). This
+//! is the one place outside `crate::fmi` with `unsafe` code, because a place computed once
+//! and used by offset cannot be expressed with references. Its soundness rests on two
+//! things, both checked here: a [`Place`] is made only by [`Place::of`], whose contract
+//! (an `offset_of!` of a field of the given [`Storage`] type, which [`crate::model_variables!`]
+//! fulfils) says that `S` holds that many scalars of that type there; and [`Storage`] is
+//! sealed, so its types are exactly `f64`, `i32`, `bool` and arrays of them. An access reads a
+//! scalar only when the value reference's storage type is the type asked for.
 
 pub mod number;
 pub mod units;
 
 use std::collections::HashMap;
+use std::marker::PhantomData;
 
 pub use number::Num;
 pub use units::{DisplayUnit, Quantity, Unit};
@@ -225,7 +241,7 @@ pub enum Shape {
 
 impl Shape {
     /// Number of scalar elements.
-    pub fn elements(self) -> usize {
+    pub const fn elements(self) -> usize {
         match self {
             Shape::Scalar => 1,
             Shape::Vector(n) => n,
@@ -243,8 +259,15 @@ impl Shape {
     }
 }
 
-/// Rust types that can hold a variable: scalars, vectors and matrices of f64, i32 and bool.
-pub trait Storage {
+mod sealed {
+    /// Seals [`super::Storage`] and [`super::Scalar`]: the typed access by offset relies on
+    /// their implementations being exactly the ones in this module.
+    pub trait Sealed {}
+}
+
+/// Rust types that can hold a variable: scalars, vectors and matrices of f64, i32 and bool
+/// (sealed: a [`Place`] relies on these being all of them).
+pub trait Storage: sealed::Sealed {
     const SHAPE: Shape;
     /// The base type a variable of this storage is accessed with.
     const BASE: BaseType;
@@ -254,6 +277,12 @@ pub trait Storage {
 
 macro_rules! impl_storage {
     ($t:ty, $variant:ident) => {
+        impl sealed::Sealed for $t {}
+        impl<const N: usize> sealed::Sealed for [$t; N] {}
+        impl<const R: usize, const C: usize> sealed::Sealed for [[$t; C]; R] {}
+        impl Scalar for $t {
+            const BASE: BaseType = BaseType::$variant;
+        }
         impl Storage for $t {
             const SHAPE: Shape = Shape::Scalar;
             const BASE: BaseType = BaseType::$variant;
@@ -290,6 +319,56 @@ impl_storage!(f64, Real);
 impl_storage!(i32, Integer);
 impl_storage!(bool, Boolean);
 
+/// The Rust type of a scalar of each base type: `f64`, `i32` (Integer and Enumeration) and
+/// `bool` (sealed).
+pub trait Scalar: sealed::Sealed + Copy {
+    const BASE: BaseType;
+}
+
+/// Where a field's scalars lie in its struct `S`: the byte offset of the first, their type
+/// and their number (row-major for a matrix). Made only by [`Place::of`] (see the module
+/// documentation, "Access by value reference").
+pub struct Place<S> {
+    offset: usize,
+    storage: BaseType,
+    elements: usize,
+    _struct: PhantomData<fn(S) -> S>,
+}
+
+impl<S> Clone for Place<S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<S> Copy for Place<S> {}
+
+impl<S> std::fmt::Debug for Place<S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Place")
+            .field("offset", &self.offset)
+            .field("storage", &self.storage)
+            .field("elements", &self.elements)
+            .finish()
+    }
+}
+
+impl<S> Place<S> {
+    /// The place of a field of type `T` at byte `offset` of `S`.
+    ///
+    /// # Safety
+    /// `offset` is `core::mem::offset_of!(S, field)` of a field `field` of `S` whose type is
+    /// `T`: then `S` holds `T::SHAPE.elements()` scalars of `T::BASE`'s Rust type, one after
+    /// the other, from `offset` on ([`Storage`] is sealed, so `T` is one of its own types).
+    pub const unsafe fn of<T: Storage>(offset: usize) -> Place<S> {
+        Place {
+            offset,
+            storage: T::BASE,
+            elements: T::SHAPE.elements(),
+            _struct: PhantomData,
+        }
+    }
+}
+
 /// Whether a variable declared with `meta` can be stored as `base` (an Enumeration as an
 /// Integer). [`crate::model_variables!`] checks every field with it at compile time.
 pub const fn fits(base: BaseType, meta: Meta) -> bool {
@@ -304,6 +383,8 @@ pub struct Field<S> {
     pub shape: Shape,
     pub slot: fn(&S) -> Slot<'_>,
     pub slot_mut: fn(&mut S) -> SlotMut<'_>,
+    /// Where the field's scalars lie in `S`, for the access by value reference.
+    pub place: Place<S>,
 }
 
 /// A value read from or written to a scalar variable.
@@ -386,17 +467,147 @@ macro_rules! model_variables {
                     shape: <$ty as $crate::variables::Storage>::SHAPE,
                     slot: |v: &$name| $crate::variables::Storage::slot(&v.$field),
                     slot_mut: |v: &mut $name| $crate::variables::Storage::slot_mut(&mut v.$field),
+                    // SAFETY: the offset of field `$field` of `$name`, whose type is `$ty`.
+                    place: unsafe {
+                        $crate::variables::Place::of::<$ty>(::core::mem::offset_of!($name, $field))
+                    },
                 }, )*
             ];
         }
     };
 }
 
-/// Where a value reference points: field index and element index.
+/// What a variable is to an importer, for the rules of who may set it when.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Output,
+    Input,
+    FixedParameter,
+    TunableParameter,
+}
+
+impl Role {
+    pub const fn of(meta: Meta) -> Role {
+        match (meta.causality, meta.variability) {
+            (Causality::Output, _) => Role::Output,
+            (Causality::Input, _) => Role::Input,
+            (Causality::Parameter, Variability::Tunable) => Role::TunableParameter,
+            (Causality::Parameter, _) => Role::FixedParameter,
+        }
+    }
+}
+
+/// A set of [`Role`]s.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Roles(u8);
+
+impl Roles {
+    pub const NONE: Roles = Roles(0);
+
+    pub const fn with(self, role: Role) -> Roles {
+        Roles(self.0 | 1 << role as u8)
+    }
+}
+
+/// What the rules of `fmi2Get*` and `fmi2Set*` need to know of a value reference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Access {
+    pub base: BaseType,
+    pub role: Role,
+}
+
+impl Access {
+    /// The access's bit in an [`Accesses`].
+    const fn bit(self) -> u16 {
+        1 << (self.base as u8 * 4 + self.role as u8)
+    }
+}
+
+/// A set of [`Access`]es (base type and role), one bit each: what a call admits, or what a
+/// list of value references holds ([`VariableTable::check`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Accesses(u16);
+
+impl Accesses {
+    pub const NONE: Accesses = Accesses(0);
+
+    /// Every access of base type `base` with one of the roles `roles`.
+    pub const fn of(base: BaseType, roles: Roles) -> Accesses {
+        Accesses((roles.0 as u16) << (base as u8 * 4))
+    }
+
+    /// Whether one of the accesses has a role of `roles`.
+    pub const fn any_role(self, roles: Roles) -> bool {
+        let by_role = self.0 | self.0 >> 4 | self.0 >> 8 | self.0 >> 12;
+        by_role & roles.0 as u16 != 0
+    }
+}
+
+/// Where a value reference points: its field and element (for its name), and its scalar's
+/// byte offset and type in the struct (for the access by value reference).
 #[derive(Clone, Copy, Debug)]
 struct Locator {
+    offset: u32,
     field: u16,
     element: u16,
+    /// `Access { base, role }.bit()`, for [`VariableTable::check`].
+    bit: u16,
+    /// The storage type, which is the variable's base type ([`VariableTable::new`] checks).
+    base: BaseType,
+    role: Role,
+}
+
+impl Locator {
+    fn access(&self) -> Access {
+        Access {
+            base: self.base,
+            role: self.role,
+        }
+    }
+}
+
+/// The bytes of one scalar of a storage type.
+const fn scalar_size(base: BaseType) -> usize {
+    match base {
+        BaseType::Real => size_of::<f64>(),
+        BaseType::Integer => size_of::<i32>(),
+        BaseType::Boolean => size_of::<bool>(),
+        BaseType::String => panic!("no storage holds a String"),
+    }
+}
+
+/// The scalar of value reference `vr` in the struct at `vars`, if it is a `T`.
+///
+/// # Safety
+/// `vars` points to a live struct whose table `by_vr` is (its [`VariableTable::by_vr`]), and
+/// may be read for as long as the call.
+#[inline(always)]
+unsafe fn read_at<T: Scalar>(vars: *const u8, by_vr: &[Locator], vr: u32) -> Option<T> {
+    let loc = by_vr.get(usize::try_from(vr).ok()?)?;
+    if loc.base != T::BASE {
+        return None;
+    }
+    // SAFETY: `loc` is the locator of a scalar of storage type `T::BASE`, whose Rust type is
+    // `T` (both sealed), at byte `loc.offset` of the struct (computed from its field's
+    // `Place` in `VariableTable::new`), so the read is in bounds, aligned and of an
+    // initialized `T`; `vars` points to that struct by the contract above.
+    Some(unsafe { vars.add(loc.offset as usize).cast::<T>().read() })
+}
+
+/// Writes `x` into the scalar of value reference `vr` in the struct at `vars`, if it is a `T`.
+///
+/// # Safety
+/// As for [`read_at`], and the struct may be written: nothing else refers to it during the
+/// call.
+#[inline(always)]
+unsafe fn write_at<T: Scalar>(vars: *mut u8, by_vr: &[Locator], vr: u32, x: T) -> Option<()> {
+    let loc = by_vr.get(usize::try_from(vr).ok()?)?;
+    if loc.base != T::BASE {
+        return None;
+    }
+    // SAFETY: as in `read_at`: a `T` inside the struct, which the caller lets us write.
+    unsafe { vars.add(loc.offset as usize).cast::<T>().write(x) };
+    Some(())
 }
 
 /// One scalar FMI variable as it appears in the model description.
@@ -417,14 +628,55 @@ pub struct VariableTable<S: 'static> {
     outputs: Vec<usize>,
 }
 
+/// The variables of one instance, to be read by value reference without their struct's type:
+/// what the getters of the C boundary read from ([`VariableTable::values`]).
+#[derive(Clone, Copy)]
+pub struct Values<'a> {
+    vars: *const u8,
+    by_vr: &'a [Locator],
+    _vars: PhantomData<&'a ()>,
+}
+
+impl Values<'_> {
+    /// The value of `vr`, if it exists and is a `T`.
+    #[inline]
+    pub fn read<T: Scalar>(&self, vr: u32) -> Option<T> {
+        // SAFETY: `vars` and `by_vr` come from one `VariableTable::values` call: a struct and
+        // its table, the struct borrowed for as long as `self` lives.
+        unsafe { read_at(self.vars, self.by_vr, vr) }
+    }
+}
+
 impl<S: Default + 'static> VariableTable<S> {
+    /// The table of `fields`. Panics when a field's [`Place`] does not agree with its
+    /// declaration (type and number of scalars), which [`crate::model_variables!`] rules out.
     pub fn new(fields: &'static [Field<S>]) -> VariableTable<S> {
         let mut by_vr = Vec::new();
         for (f, field) in fields.iter().enumerate() {
-            for element in 0..field.shape.elements() {
+            let place = field.place;
+            assert!(
+                place.storage == field.meta.kind.base_type()
+                    && place.elements == field.shape.elements(),
+                "{}: its place does not fit its declaration",
+                field.name
+            );
+            let size = scalar_size(place.storage);
+            assert!(place.offset + place.elements * size <= size_of::<S>());
+            let role = Role::of(field.meta);
+            let bit = Access {
+                base: place.storage,
+                role,
+            }
+            .bit();
+            for element in 0..place.elements {
                 by_vr.push(Locator {
+                    offset: u32::try_from(place.offset + element * size)
+                        .expect("a struct of less than 4 GiB"),
                     field: u16::try_from(f).expect("fewer than 65536 fields"),
                     element: u16::try_from(element).expect("fewer than 65536 elements"),
+                    bit,
+                    base: place.storage,
+                    role,
                 });
             }
         }
@@ -471,6 +723,32 @@ impl<S: Default + 'static> VariableTable<S> {
         Some(&self.fields[usize::from(loc.field)])
     }
 
+    /// The base type and role of value reference `vr`, if there is one.
+    pub fn access(&self, vr: u32) -> Option<Access> {
+        let loc = self.by_vr.get(usize::try_from(vr).ok()?)?;
+        Some(loc.access())
+    }
+
+    /// Checks every value reference of `vr` against `admitted`: the accesses they have (to
+    /// tell whether an output or a parameter is among them), or the first one refused, with
+    /// its access (`None` when there is no such variable). A load and a bit test per value
+    /// reference.
+    #[inline]
+    pub fn check(&self, vr: &[u32], admitted: Accesses) -> Result<Accesses, (u32, Option<Access>)> {
+        let by_vr = self.by_vr.as_slice();
+        let mut met = 0;
+        for &r in vr {
+            let Some(loc) = usize::try_from(r).ok().and_then(|i| by_vr.get(i)) else {
+                return Err((r, None));
+            };
+            if admitted.0 & loc.bit == 0 {
+                return Err((r, Some(loc.access())));
+            }
+            met |= loc.bit;
+        }
+        Ok(Accesses(met))
+    }
+
     /// The scalar name of value reference `vr`.
     pub fn name(&self, vr: u32) -> Option<String> {
         let loc = self.by_vr.get(usize::try_from(vr).ok()?)?;
@@ -482,30 +760,48 @@ impl<S: Default + 'static> VariableTable<S> {
         )
     }
 
-    /// Reads the scalar value of `vr` from `vars`.
-    pub fn get(&self, vars: &S, vr: u32) -> Option<Value> {
-        let loc = self.by_vr.get(usize::try_from(vr).ok()?)?;
-        let field = &self.fields[usize::from(loc.field)];
-        let e = usize::from(loc.element);
-        Some(match (field.slot)(vars) {
-            Slot::Real(v) => Value::Real(v[e]),
-            Slot::Integer(v) => Value::Integer(v[e]),
-            Slot::Boolean(v) => Value::Boolean(v[e]),
-        })
+    /// The value of `vr` in `vars`, if it exists and is a `T`.
+    #[inline]
+    pub fn read<T: Scalar>(&self, vars: &S, vr: u32) -> Option<T> {
+        // SAFETY: `vars` is a live `S`, borrowed for the call, and this is `S`'s table.
+        unsafe { read_at(std::ptr::from_ref(vars).cast(), &self.by_vr, vr) }
     }
 
-    /// Writes `value` into `vr`; the caller has checked that the base types agree.
-    pub fn set(&self, vars: &mut S, vr: u32, value: Value) -> Option<()> {
-        let loc = self.by_vr.get(usize::try_from(vr).ok()?)?;
-        let field = &self.fields[usize::from(loc.field)];
-        let e = usize::from(loc.element);
-        match ((field.slot_mut)(vars), value) {
-            (SlotMut::Real(v), Value::Real(x)) => v[e] = x,
-            (SlotMut::Integer(v), Value::Integer(x)) => v[e] = x,
-            (SlotMut::Boolean(v), Value::Boolean(x)) => v[e] = x,
-            _ => return None,
+    /// Writes `x` into `vr` of `vars`, if it exists and is a `T`.
+    #[inline]
+    pub fn write<T: Scalar>(&self, vars: &mut S, vr: u32, x: T) -> Option<()> {
+        // SAFETY: `vars` is a live `S`, borrowed mutably for the call, and this is `S`'s
+        // table.
+        unsafe { write_at(std::ptr::from_mut(vars).cast(), &self.by_vr, vr, x) }
+    }
+
+    /// `vars` to be read by value reference without naming `S` ([`Values::read`]).
+    pub fn values<'a>(&'a self, vars: &'a S) -> Values<'a> {
+        Values {
+            vars: std::ptr::from_ref(vars).cast(),
+            by_vr: &self.by_vr,
+            _vars: PhantomData,
         }
-        Some(())
+    }
+
+    /// Reads the scalar value of `vr` from `vars`.
+    pub fn get(&self, vars: &S, vr: u32) -> Option<Value> {
+        match self.access(vr)?.base {
+            BaseType::Real => self.read::<f64>(vars, vr).map(Value::Real),
+            BaseType::Integer => self.read::<i32>(vars, vr).map(Value::Integer),
+            BaseType::Boolean => self.read::<bool>(vars, vr).map(Value::Boolean),
+            BaseType::String => None,
+        }
+    }
+
+    /// Writes `value` into `vr`; `None` (nothing written) when there is no such variable or
+    /// the base types differ.
+    pub fn set(&self, vars: &mut S, vr: u32, value: Value) -> Option<()> {
+        match value {
+            Value::Real(x) => self.write(vars, vr, x),
+            Value::Integer(x) => self.write(vars, vr, x),
+            Value::Boolean(x) => self.write(vars, vr, x),
+        }
     }
 
     /// Every scalar variable with its start value, in value-reference order.
