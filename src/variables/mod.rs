@@ -357,8 +357,9 @@ impl<S> Place<S> {
     ///
     /// # Safety
     /// `offset` is `core::mem::offset_of!(S, field)` of a field `field` of `S` whose type is
-    /// `T`: then `S` holds `T::SHAPE.elements()` scalars of `T::BASE`'s Rust type, one after
-    /// the other, from `offset` on ([`Storage`] is sealed, so `T` is one of its own types).
+    /// `T`, and `S` is not packed (the field is aligned): then `S` holds
+    /// `T::SHAPE.elements()` aligned scalars of `T::BASE`'s Rust type, one after the other,
+    /// from `offset` on ([`Storage`] is sealed, so `T` is one of its own types).
     pub const unsafe fn of<T: Storage>(offset: usize) -> Place<S> {
         Place {
             offset,
@@ -467,7 +468,9 @@ macro_rules! model_variables {
                     shape: <$ty as $crate::variables::Storage>::SHAPE,
                     slot: |v: &$name| $crate::variables::Storage::slot(&v.$field),
                     slot_mut: |v: &mut $name| $crate::variables::Storage::slot_mut(&mut v.$field),
-                    // SAFETY: the offset of field `$field` of `$name`, whose type is `$ty`.
+                    // SAFETY: the offset of field `$field` of `$name`, whose type is `$ty`;
+                    // aligned, as `slot` above borrows the field, which a packed struct would
+                    // not allow.
                     place: unsafe {
                         $crate::variables::Place::of::<$ty>(::core::mem::offset_of!($name, $field))
                     },
