@@ -13,7 +13,7 @@
 //! undefined behaviour in Rust). The references are checked through a shared slice while
 //! nothing is written, and the values are then written through raw pointers, each reference
 //! read just before, in an order in which no value lands on a reference not yet read
-//! ([`write_each`]).
+//! (`write_each`).
 
 #![allow(non_snake_case)]
 
