@@ -22,7 +22,7 @@ use crate::integrator::StepReport;
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
 use crate::variables::{
-    Access, Accesses, Causality, Num, Role, Roles, Scalar, Slot, Value, Values, VariableTable,
+    Access, Accesses, Causality, Num, Role, Roles, Scalar, Value, Values, VariableTable,
 };
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
@@ -502,15 +502,7 @@ impl<M: Model> Instance<M> {
 
     /// The first variable of `causality` (Input or Output) with a NaN or infinite value.
     fn non_finite(&self, causality: Causality) -> Option<(&'static str, f64)> {
-        self.table()
-            .fields_of(causality)
-            .find_map(|field| match (field.slot)(&self.vars) {
-                Slot::Real(values) => values
-                    .iter()
-                    .find(|v| !v.is_finite())
-                    .map(|v| (field.name, *v)),
-                _ => None,
-            })
+        self.table().non_finite(&self.vars, causality)
     }
 
     /// A NaN or infinite input is rejected before the step; the message names it.

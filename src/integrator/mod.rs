@@ -198,20 +198,38 @@ pub fn decide_mode<S: Hybrid<N>, const N: usize>(
 /// changed at the communication point), then steps with event location. On return `t` is
 /// exactly `t_end`. No heap allocation. The caller restarts `solver` when it changed the
 /// right-hand side between calls (new inputs or parameters); a mode change here restarts it.
-pub fn advance<S: Hybrid<N>, const N: usize>(
+///
+/// `settled` carries the mode's indicators from one call to the next: a step that ends with
+/// events detected and every indicator strictly positive leaves them there, and the next call,
+/// if nothing has changed in between (the caller clears `settled` whenever it changes the
+/// system, its inputs or its state), starts from them instead of running the event iteration
+/// again: no indicator is violated or on its boundary, so the mode holds. Debug builds check
+/// that the event iteration would change nothing.
+pub fn advance<S: Hybrid<N> + Clone, const N: usize>(
     sys: &mut S,
     solver: &mut Dopri5<N>,
-    t: &mut f64,
-    x: &mut [f64; N],
+    (t, x): (&mut f64, &mut [f64; N]),
     t_end: f64,
     report: &mut StepReport,
+    settled: &mut Option<Indicators>,
 ) -> Result<(), StepError> {
     report.clear();
-    let mut detect = decide_mode(sys, *t, x, report)?;
-    if !report.events().is_empty() || report.chatter.is_some() {
-        solver.restart();
-    }
-    let mut g0 = sys.indicators(*t, x);
+    let (mut detect, mut g0) = match settled.take() {
+        Some(g0) => {
+            debug_assert!(
+                matches!(sys.clone().next_mode(*t, &mut x.clone()), Ok(None)),
+                "a settled mode changed at t = {t} without a change of system, inputs or state"
+            );
+            (true, g0)
+        }
+        None => {
+            let detect = decide_mode(sys, *t, x, report)?;
+            if !report.events().is_empty() || report.chatter.is_some() {
+                solver.restart();
+            }
+            (detect, sys.indicators(*t, x))
+        }
+    };
     let budget = solver.accepted + MAX_STEPS_PER_ADVANCE;
     // Pieces of closed-form motion count against the budget like integrator steps.
     let mut pieces = 0;
@@ -267,6 +285,9 @@ pub fn advance<S: Hybrid<N>, const N: usize>(
         }
         *t = step.t;
         *x = step.x;
+    }
+    if detect && g0.values[..g0.len].iter().all(|&g| g > 0.0) {
+        *settled = Some(g0);
     }
     Ok(())
 }
@@ -329,6 +350,18 @@ pub struct Simulation<S, const N: usize> {
     pub t: f64,
     pub x: [f64; N],
     pub solver: Dopri5<N>,
+    /// The indicators at `t` when the last step left the mode settled there ([`advance`]);
+    /// `None` after anything else changed the system, its inputs or its state.
+    pub settled: Option<Indicators>,
+}
+
+impl<S, const N: usize> Simulation<S, N> {
+    /// The right-hand side or the mode may have changed (new inputs or parameters): drops
+    /// the integrator's stored derivative and the settled mode.
+    pub fn restart(&mut self) {
+        self.solver.restart();
+        self.settled = None;
+    }
 }
 
 fn guard<S: Hybrid<N>, const N: usize>(
@@ -402,7 +435,7 @@ mod tests {
             resting: false,
         };
         let (mut t, mut x, mut s, mut r) = (0.0, [1.0, 0.0], solver(), StepReport::default());
-        advance(&mut ball, &mut s, &mut t, &mut x, 0.5, &mut r).unwrap();
+        advance(&mut ball, &mut s, (&mut t, &mut x), 0.5, &mut r, &mut None).unwrap();
         assert_eq!(t, 0.5);
         let t1 = (2.0 / 9.81_f64).sqrt();
         assert_eq!(r.events().len(), 1);
@@ -421,7 +454,7 @@ mod tests {
         let (mut t, mut x, mut s, mut r) = (0.0, [1.0, 0.0], solver(), StepReport::default());
         // The bounces accumulate at t1 (1 + e) / (1 - e) = 19 t1 = 8.58 s; one step over it
         // must end, with the guard acting after MAX_EVENTS_PER_STEP bounces.
-        advance(&mut ball, &mut s, &mut t, &mut x, 10.0, &mut r).unwrap();
+        advance(&mut ball, &mut s, (&mut t, &mut x), 10.0, &mut r, &mut None).unwrap();
         assert_eq!(t, 10.0);
         assert_eq!(r.events().len(), MAX_EVENTS_PER_STEP);
         let guard = r.chatter.expect("the guard acted");

@@ -980,13 +980,14 @@ impl Model for Cone {
             t: experiment.start_time,
             x: [0.0, 0.0, v.w_B_start, v.w_F_start, 0.0, v.temperature_start],
             solver: Dopri5::new(rtol, atol, in_norm),
+            settled: None,
         };
         Ok(Cone { sim })
     }
 
     fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {
         self.sim.sys.p = Params::new(v)?;
-        self.sim.solver.restart();
+        self.sim.restart();
         Ok(())
     }
 

@@ -63,11 +63,12 @@ struct Saved<D, const N: usize> {
     sys: D,
 }
 
-impl<S: System<N>, const N: usize> Running<S::Vars> for Simulation<S, N> {
+impl<S: System<N> + Clone, const N: usize> Running<S::Vars> for Simulation<S, N> {
     /// The silent decisions of [`System::prepare`], then the logged mode decision
     /// ([`integrator::decide_mode`]).
     fn start(&mut self, v: &S::Vars, report: &mut StepReport) -> Result<(), String> {
         self.sys.prepare(self.t, &self.x, v)?;
+        self.settled = None;
         report.clear();
         integrator::decide_mode(&mut self.sys, self.t, &mut self.x, report)
             .map_err(|e| e.message)?;
@@ -83,15 +84,15 @@ impl<S: System<N>, const N: usize> Running<S::Vars> for Simulation<S, N> {
             let x_e = self.sys.x_e(self.t);
             *self.sys.held() = u;
             self.sys.restart_linkage(self.t, x_e);
-            self.solver.restart();
+            self.restart();
         }
         integrator::advance(
             &mut self.sys,
             &mut self.solver,
-            &mut self.t,
-            &mut self.x,
+            (&mut self.t, &mut self.x),
             t_end,
             report,
+            &mut self.settled,
         )
         .map_err(|e| e.message)
     }
@@ -126,6 +127,7 @@ impl<S: System<N>, const N: usize> Running<S::Vars> for Simulation<S, N> {
         self.solver.install(&saved.solver)?;
         self.sys.install(&saved.sys, saved.t)?;
         (self.t, self.x) = (saved.t, saved.x);
+        self.settled = None;
         Ok(())
     }
 }

@@ -626,9 +626,9 @@ pub struct ScalarVariable<'a> {
 pub struct VariableTable<S: 'static> {
     fields: &'static [Field<S>],
     by_vr: Vec<Locator>,
-    /// The input and the output fields, by index: checked at every step.
-    inputs: Vec<usize>,
-    outputs: Vec<usize>,
+    /// The Real inputs and outputs, by the locator of each scalar: checked at every step.
+    real_inputs: Vec<Locator>,
+    real_outputs: Vec<Locator>,
 }
 
 /// The variables of one instance, to be read by value reference without their struct's type:
@@ -683,16 +683,21 @@ impl<S: Default + 'static> VariableTable<S> {
                 });
             }
         }
-        let with = |c: Causality| {
-            (0..fields.len())
-                .filter(|&f| fields[f].meta.causality == c)
+        let reals = |c: Causality| {
+            by_vr
+                .iter()
+                .filter(|loc| {
+                    loc.base == BaseType::Real && fields[usize::from(loc.field)].meta.causality == c
+                })
+                .copied()
                 .collect()
         };
+        let (real_inputs, real_outputs) = (reals(Causality::Input), reals(Causality::Output));
         VariableTable {
             fields,
             by_vr,
-            inputs: with(Causality::Input),
-            outputs: with(Causality::Output),
+            real_inputs,
+            real_outputs,
         }
     }
 
@@ -700,15 +705,29 @@ impl<S: Default + 'static> VariableTable<S> {
         self.fields
     }
 
-    /// The fields of causality `causality` (Input or Output), without scanning the others.
-    pub fn fields_of(&self, causality: Causality) -> impl Iterator<Item = &'static Field<S>> {
-        let list: &[usize] = match causality {
-            Causality::Input => &self.inputs,
-            Causality::Output => &self.outputs,
+    /// The first Real scalar of causality `causality` (Input or Output) in `vars` that is NaN
+    /// or infinite: its field's name and its value. Checked at every step, so the common case
+    /// (all finite) is one pass of loads and adds: `x * 0` is 0 for a finite `x` and NaN
+    /// otherwise, so the sum is 0 exactly when every value is finite.
+    pub fn non_finite(&self, vars: &S, causality: Causality) -> Option<(&'static str, f64)> {
+        let reals: &[Locator] = match causality {
+            Causality::Input => &self.real_inputs,
+            Causality::Output => &self.real_outputs,
             _ => &[],
         };
-        let fields = self.fields;
-        list.iter().map(move |&f| &fields[f])
+        let base: *const u8 = std::ptr::from_ref(vars).cast();
+        // SAFETY: each locator is one of `by_vr`'s with base type Real, so it points to an `f64`
+        // inside `*vars`, in bounds and aligned (`VariableTable::new` built it from the field's
+        // `Place`), and `vars` is borrowed for the call.
+        let real = |loc: &Locator| unsafe { base.add(loc.offset as usize).cast::<f64>().read() };
+        let probe: f64 = reals.iter().map(|loc| real(loc) * 0.0).sum();
+        if probe == 0.0 {
+            return None;
+        }
+        reals.iter().find_map(|loc| {
+            let v = real(loc);
+            (!v.is_finite()).then_some((self.fields[usize::from(loc.field)].name, v))
+        })
     }
 
     /// Number of scalar variables (and of value references).

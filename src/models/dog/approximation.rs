@@ -582,6 +582,7 @@ pub(super) fn configure(
         t: experiment.start_time,
         x: [0.0, phi_h, w_r, w_h, 0.0, temperature],
         solver: Dopri5::new(rtol, atol, [false, false, true, true, true, thermal]),
+        settled: None,
     })
 }
 

@@ -225,6 +225,7 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Two
             [0.0, 0.0, w_tol, w_tol, e_tol],
             [false, false, true, true, true],
         ),
+        settled: None,
     })
 }
 
