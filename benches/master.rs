@@ -36,7 +36,11 @@
 //!   instance stepped halfway;
 //! - serialize: `fmi2SerializedFMUstateSize`, `fmi2SerializeFMUstate` into the master's buffer
 //!   (kept from one cycle to the next, as a master keeps it), `fmi2DeSerializeFMUstate` into a
-//!   new state and `fmi2FreeFMUstate` of it.
+//!   new state and `fmi2FreeFMUstate` of it;
+//! - master step, inputs moved: the master step with every Real input one ulp up
+//!   (`f64::next_up`) at every other step, so that each step brings new inputs, as a master
+//!   feeding a changing signal does (a clutch re-decides its mode at a step whose inputs
+//!   changed; with the same inputs it starts from the mode the last step left settled).
 //!
 //! Method: a warm-up repetition, then R = 31 repetitions (`--repetitions R`); each runs the
 //! floor and every configuration in turn, all six operations each, in the order of the table
@@ -384,13 +388,14 @@ const CONFIGS: [Config; 6] = [
 ];
 
 /// The operations, in the order of the table's columns.
-const OPS: [&str; 6] = [
+const OPS: [&str; 7] = [
     "master step",
     "doStep alone",
     "get/set alone",
     "instance life",
     "FMU state get+set",
     "serialize cycle",
+    "master step, inputs moved",
 ];
 const MASTER: usize = 0;
 const DO_STEP: usize = 1;
@@ -407,6 +412,10 @@ struct Unit {
     integer_parameters: Vec<(u32, i32)>,
     /// The Real inputs' values after initialization, set at every master step.
     input_values: Vec<f64>,
+    /// The same values one ulp up (`f64::next_up`), set at every other step of the
+    /// "inputs moved" master step: new inputs at every step, as a master that feeds a
+    /// changing signal, with the same run within round-off.
+    moved_values: Vec<f64>,
     t_end: f64,
     steps_per_run: usize,
     true_at_end: u32,
@@ -456,6 +465,7 @@ impl Unit {
             real_parameters,
             integer_parameters,
             input_values: Vec::new(),
+            moved_values: Vec::new(),
             t_end: config.t_end,
             steps_per_run: (config.t_end / H).round() as usize,
             true_at_end: io.vr(config.true_at_end),
@@ -473,6 +483,7 @@ impl Unit {
             )
         };
         assert_eq!(status, OK, "{}: fmi2GetReal of the inputs", unit.name);
+        unit.moved_values = values.iter().map(|v| v.next_up()).collect();
         unit.input_values = values;
         unit.finish(c);
         unit
@@ -548,7 +559,13 @@ impl Unit {
     /// # Safety
     /// `c` is a live instance of this unit in StepComplete; `out` is `self.outputs()`.
     #[inline(always)]
-    unsafe fn master_step(&self, c: fmi2Component, t: f64, out: &mut Outputs) -> fmi2Status {
+    unsafe fn master_step(
+        &self,
+        c: fmi2Component,
+        t: f64,
+        values: &[f64],
+        out: &mut Outputs,
+    ) -> fmi2Status {
         let api = &self.api;
         let io = &self.io;
         // SAFETY: the caller's contract; every array has the length passed.
@@ -557,7 +574,7 @@ impl Unit {
                 c,
                 io.real_inputs.as_ptr(),
                 io.real_inputs.len(),
-                self.input_values.as_ptr(),
+                values.as_ptr(),
             );
             worst = worst.max((api.do_step)(c, t, H, 1));
             worst = worst.max(self.gets(c, out));
@@ -598,8 +615,9 @@ impl Unit {
     }
 
     /// Whole runs until at least STEPS steps, each run's step loop timed as one batch, with
-    /// (`master`) or without the set and gets: the median over runs of ns per step.
-    fn time_steps(&self, master: bool) -> f64 {
+    /// (`master`) or without the set and gets, the inputs moved at every step or not: the
+    /// median over runs of ns per step.
+    fn time_steps(&self, master: bool, moved: bool) -> f64 {
         let mut out = self.outputs();
         let do_step = self.api.do_step;
         let mut figures = Vec::new();
@@ -610,8 +628,14 @@ impl Unit {
             let start = Instant::now();
             if master {
                 for i in 0..self.steps_per_run {
+                    let values = if moved && i % 2 == 1 {
+                        &self.moved_values
+                    } else {
+                        &self.input_values
+                    };
                     // SAFETY: a live instance in StepComplete, its own output buffers.
-                    worst = worst.max(unsafe { self.master_step(c, i as f64 * H, &mut out) });
+                    let status = unsafe { self.master_step(c, i as f64 * H, values, &mut out) };
+                    worst = worst.max(status);
                 }
             } else {
                 for i in 0..self.steps_per_run {
@@ -729,16 +753,17 @@ impl Unit {
     }
 
     /// One repetition of every operation, in the order of OPS.
-    fn measure(&self) -> [f64; 6] {
-        let master = self.time_steps(true);
-        let do_step = self.time_steps(false);
+    fn measure(&self) -> [f64; 7] {
+        let master = self.time_steps(true, false);
+        let do_step = self.time_steps(false, false);
+        let moved = self.time_steps(true, true);
         let c = self.halfway();
         let get_set = self.time_get_set(c);
         let state = self.time_state(c);
         let serialize = self.time_serialize(c);
         self.finish(c);
         let life = self.time_lives();
-        [master, do_step, get_set, life, state, serialize]
+        [master, do_step, get_set, life, state, serialize, moved]
     }
 
     /// Untimed checks before measuring: the master's sets leave the run as it is (the same
@@ -760,7 +785,8 @@ impl Unit {
         let c = self.start();
         for i in 0..self.steps_per_run {
             // SAFETY: a live instance in StepComplete, its own buffers.
-            let status = unsafe { self.master_step(c, i as f64 * H, &mut mastered) };
+            let status =
+                unsafe { self.master_step(c, i as f64 * H, &self.input_values, &mut mastered) };
             assert_eq!(status, OK, "{}: master step {i}", self.name);
         }
         assert!(
