@@ -230,10 +230,13 @@ fn finding_extreme_input_makes_a_step_crawl() {
          13 00 01 01 05 0000 00 03 \
          0f 00 02 00 01 01 01",
     );
-    // Two steps succeed at once, the bounded work ends the third with fmi2Error.
+    // Every step returns. Until issue 15 the bounded work ended the third with fmi2Error;
+    // since the event location closes a bracket at once where its secant lands on the root
+    // (`integrator::events`), the events of this run fall a few ulp elsewhere and all three
+    // steps succeed, with finite outputs (the step checks them).
     assert_eq!(
         (stats.initialized, stats.steps, stats.refused_steps),
-        (1, 2, 1)
+        (1, 3, 0)
     );
 }
 

@@ -108,7 +108,17 @@ fn illinois(
         }
         let mut c = (a * fb - b * fa) / (fb - fa);
         if !(c > a && c < b) {
-            c = 0.5 * (a + b);
+            // The secant falls on an end: the indicator is zero there to round-off (a linear
+            // one, once its root is found), so the root is within `tol` of that end; stepping
+            // by `tol` from it closes the bracket, where halving would take some 30 steps.
+            let mid = 0.5 * (a + b);
+            c = if c <= a {
+                (a + tol).min(mid)
+            } else if c >= b {
+                (b - tol).max(mid)
+            } else {
+                mid
+            };
         }
         let fc = f(c);
         if fc < 0.0 {
@@ -141,6 +151,24 @@ mod tests {
         assert_eq!(i, 0);
         assert!((t - 0.25).abs() <= 1e-13);
         assert!(g(t).values[0] < 0.0, "ends where the indicator is violated");
+    }
+
+    #[test]
+    fn a_root_found_to_round_off_closes_its_bracket_at_once() {
+        // A slip w(t) = 90 - 185 t: the secant lands on the root to round-off, on either side;
+        // stepping by the tolerance from there brackets it (before, the fallback halved the
+        // whole interval some 30 times).
+        let mut evaluations = 0;
+        let w = |t: f64| 90.0 - 185.0 * t;
+        let g = |t: f64| Indicators::from_slice(&[w(t)]);
+        let (_, t) = first_crossing(0.1, &g(0.1), 1.0, &g(1.0), |t| {
+            evaluations += 1;
+            g(t)
+        })
+        .unwrap();
+        assert!((t - 90.0 / 185.0).abs() <= time_tolerance(0.1, 0.9));
+        assert!(w(t) < 0.0);
+        assert!(evaluations <= 4, "{evaluations} evaluations");
     }
 
     #[test]
