@@ -102,24 +102,28 @@ fn illinois(
 ) -> f64 {
     // Which end was kept last time: -1 = a kept, +1 = b kept, 0 = none yet.
     let mut kept = 0;
+    // The last point was a step of `tol` from an end (below).
+    let mut stepped = false;
     for _ in 0..200 {
         if b - a <= tol {
             break;
         }
         let mut c = (a * fb - b * fa) / (fb - fa);
-        if !(c > a && c < b) {
-            // The secant falls on an end: the indicator is zero there to round-off (a linear
-            // one, once its root is found), so the root is within `tol` of that end; stepping
-            // by `tol` from it closes the bracket, where halving would take some 30 steps.
+        let on_end = !(c > a && c < b);
+        if on_end {
+            // The secant falls on an end: the indicator is zero there to round-off. Where that
+            // is because the root is there (a linear indicator, once its root is found), a step
+            // of `tol` from that end closes the bracket, where halving would take some 30
+            // steps; where it is not (an indicator flat at that end), the step fails and the
+            // next point halves the bracket, so that the bracket always shrinks.
             let mid = 0.5 * (a + b);
-            c = if c <= a {
-                (a + tol).min(mid)
-            } else if c >= b {
-                (b - tol).max(mid)
-            } else {
-                mid
+            c = match (stepped, c <= a, c >= b) {
+                (false, true, _) => (a + tol).min(mid),
+                (false, _, true) => (b - tol).max(mid),
+                _ => mid,
             };
         }
+        stepped = on_end && !stepped;
         let fc = f(c);
         if fc < 0.0 {
             b = c;
