@@ -113,13 +113,14 @@ fn illinois(
         if on_end {
             // The secant falls on an end: the indicator is zero there to round-off. Where that
             // is because the root is there (a linear indicator, once its root is found), a step
-            // of `tol` from that end closes the bracket, where halving would take some 30
+            // of a few ulp from that end closes the bracket, where halving would take some 30
             // steps; where it is not (an indicator flat at that end), the step fails and the
             // next point halves the bracket, so that the bracket always shrinks.
             let mid = 0.5 * (a + b);
+            let ulps = (4.0 * f64::EPSILON * a.abs().max(b.abs())).min(tol);
             c = match (stepped, c <= a, c >= b) {
-                (false, true, _) => (a + tol).min(mid),
-                (false, _, true) => (b - tol).max(mid),
+                (false, true, _) => (a + ulps).min(mid),
+                (false, _, true) => (b - ulps).max(mid),
                 _ => mid,
             };
         }
@@ -160,8 +161,8 @@ mod tests {
     #[test]
     fn a_root_found_to_round_off_closes_its_bracket_at_once() {
         // A slip w(t) = 90 - 185 t: the secant lands on the root to round-off, on either side;
-        // stepping by the tolerance from there brackets it (before, the fallback halved the
-        // whole interval some 30 times).
+        // a step of a few ulp from there brackets it (before, the fallback halved the whole
+        // interval some 30 times), and the time found is within a few ulp of the root.
         let mut evaluations = 0;
         let w = |t: f64| 90.0 - 185.0 * t;
         let g = |t: f64| Indicators::from_slice(&[w(t)]);
@@ -170,7 +171,7 @@ mod tests {
             g(t)
         })
         .unwrap();
-        assert!((t - 90.0 / 185.0).abs() <= time_tolerance(0.1, 0.9));
+        assert!((t - 90.0 / 185.0).abs() <= 8.0 * f64::EPSILON, "{t}");
         assert!(w(t) < 0.0);
         assert!(evaluations <= 4, "{evaluations} evaluations");
     }
