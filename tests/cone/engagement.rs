@@ -3,8 +3,9 @@
 
 use super::*;
 
-// Tolerances: in these cases every mode has a constant acceleration, which Dormand-Prince
-// integrates exactly, and event times are located on the dense output to ~1e-13 s; values
+// Tolerances: in these cases every mode has a constant acceleration, which the FMU follows in
+// closed form (docs/design/numerics.md, "Exact pieces"; Dormand-Prince would integrate it
+// exactly too), and event times are located on it to ~1e-13 s; values
 // are therefore exact up to round-off (~1e-13 relative over ~1e4 steps). The spec's tolerances
 // (1e-9 on the lock time, 1e-12 on F2) are used as given.
 

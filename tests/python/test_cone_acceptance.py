@@ -15,8 +15,9 @@ Tolerances
 ----------
 RTOL_EXACT / ATOL_EXACT = 1e-9: with Fixed friction, c_visc = 0 and inputs constant over each
 step, the accelerations are piecewise constant, so the exact solution is a polynomial of degree
-<= 2 in t (speeds linear; angles and E_loss quadratic), which Dormand-Prince 5(4) and its dense
-output reproduce exactly. What remains is round-off (about 1e-16 relative per step, at most 1e4
+<= 2 in t (speeds linear; angles and E_loss quadratic), which the FMU follows in closed form
+(docs/design/numerics.md, "Exact pieces"; Dormand-Prince 5(4) and its dense output would
+reproduce it exactly too). What remains is round-off (about 1e-16 relative per step, at most 1e4
 steps here: below 1e-12) and the error of the located event time (about 1e-13 s; times an
 acceleration jump of at most 1100 rad/s^2 that is about 1e-10 rad/s, less for angles and
 energies). 1e-9 leaves a margin of 10 or more over these and is 1000 times tighter than the

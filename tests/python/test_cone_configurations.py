@@ -21,7 +21,8 @@ logEvents messages ("t = 0.6428571428571428: Locked -> Slipping-", the time in f
 Tolerances
 ----------
 EXACT (1e-9, relative or absolute): piecewise-constant accelerations and heat flows give
-  polynomial solutions of degree <= 2, which Dormand-Prince 5(4) reproduces exactly; what is
+  polynomial solutions of degree <= 2, which the FMU follows in closed form (fixed friction,
+  or locked) or Dormand-Prince 5(4) reproduces exactly; what is
   left is round-off and the located event time (about 1e-13 s), as in test_cone_acceptance.py.
 EVENT_TIME_TOL (1e-9 s): the same, for event times derived from exact outputs.
 RTOL_INTEGRATOR (1e-6): the FMU's default rtol, for exponential or nonlinear motion, taken

@@ -40,8 +40,9 @@ Tolerances
 ----------
 EXACT (1e-9, relative or absolute): with inputs held over each step and a torque limit that is
   constant or linear in time, the accelerations are piecewise constant or linear, so the exact
-  solution is a polynomial of degree <= 4 in t, which Dormand-Prince 5(4) and its dense output
-  reproduce exactly. What is left is round-off (about 1e-16 relative per step, at most 1e4 steps
+  solution is a polynomial of degree <= 4 in t, which the FMU follows in closed form where the
+  torque limit is constant (docs/design/numerics.md, "Exact pieces") and Dormand-Prince 5(4)
+  and its dense output reproduce exactly elsewhere. What is left is round-off (about 1e-16 relative per step, at most 1e4 steps
   here: below 1e-12) and the error of each located event time (about 1e-13 s; times an
   acceleration jump of at most 1500 rad/s^2 that is 1.5e-10 rad/s). 1e-9 leaves a margin of 5
   or more and is 1000 times tighter than the FMU's rtol 1e-6, so any truncation error would show.

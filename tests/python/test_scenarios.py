@@ -16,7 +16,8 @@ Tolerances
 ----------
 EXACT (1e-9, relative or absolute): the Dog's backlash contact and both FMUs' linkages follow
   exact solutions, and with inputs held over each step the shafts' accelerations are piecewise
-  constant wherever a check uses EXACT, so Dormand-Prince 5(4) reproduces the polynomial motion
+  constant wherever a check uses EXACT, so the closed-form motion or Dormand-Prince 5(4)
+  reproduces the polynomial motion
   to round-off (about 1e-16 relative per step, at most 8000 steps: below 1e-12); events are
   located to about 1e-13 s. 1e-9 leaves a margin of 1000 and is far below any modelling error.
 EVENT_TIME_TOL (1e-9 s): event times read from exact outputs.

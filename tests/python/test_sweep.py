@@ -19,7 +19,8 @@ so mu_kinetic = 0.4 is invalid and must come back as an error row.
 Tolerances
 ----------
 TIME_TOL = 1e-9 s for t_lock_interp: while slipping, the slip is linear in time, which the
-FMU's Dormand-Prince integrator reproduces exactly (it is exact for polynomials of degree <= 4),
+FMU follows in closed form (docs/design/numerics.md, "Exact pieces"; Dormand-Prince would be
+exact for it too, as for any polynomial of degree <= 4),
 so the two slipping samples before the lock lie on the exact line and the extrapolated zero
 crossing is exact up to round-off (about 1e-16 relative per step over at most 100 steps, far
 below 1e-12 s). 1e-9 s is the design's event-time tolerance (docs/design/numerics.md F1).
