@@ -230,14 +230,13 @@ fn finding_extreme_input_makes_a_step_crawl() {
          13 00 01 01 05 0000 00 03 \
          0f 00 02 00 01 01 01",
     );
-    // Every step returns. Until issue 15 the bounded work ended the third with fmi2Error;
-    // since the event location closes a bracket at once where its secant lands on the root
-    // (`integrator::events`), the events of this run fall a few ulp elsewhere and all three
-    // steps succeed, with finite outputs (the step checks them).
-    assert_eq!(
-        (stats.initialized, stats.steps, stats.refused_steps),
-        (1, 3, 0)
-    );
+    // Every step returns, each within the bounded work, succeeding or refused with fmi2Error.
+    // Which, depends on where the events of this extreme run fall to the last ulp: until
+    // issue 15 the third step was refused; since the event location closes a bracket at once
+    // where its secant lands on the root (`integrator::events`), all three succeed, with finite
+    // outputs (the step checks them).
+    assert_eq!(stats.initialized, 1);
+    assert_eq!(stats.steps + stats.refused_steps, 3, "{stats:?}");
 }
 
 /// FINDING 3, fixed (fmi2DeSerializeFMUstate checks the life-cycle state against the content):

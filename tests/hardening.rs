@@ -2162,7 +2162,7 @@ fn a_step_that_would_never_end_fails_with_a_message() {
             &cone,
             &[("tau_B", Value::Real(100.0)), ("c_visc", Value::Real(1e9))],
             1e300,
-            "output w_B became",
+            "beyond what the model can compute in floating point",
         ),
     ];
     for (i, (m, values, h, needle)) in cases.into_iter().enumerate() {

@@ -102,7 +102,7 @@ fn illinois(
 ) -> f64 {
     // Which end was kept last time: -1 = a kept, +1 = b kept, 0 = none yet.
     let mut kept = 0;
-    // The last point was a step of `tol` from an end (below).
+    // The last point was a step of a few ulp from an end (below).
     let mut stepped = false;
     for _ in 0..200 {
         if b - a <= tol {

@@ -17,7 +17,7 @@ use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
-use crate::physics::table::{Axis, Extrapolation, Table1, Table2};
+use crate::physics::table::{Axis, Extrapolation, Interpolation, Table1, Table2};
 use crate::physics::thermal::ThermalMass;
 use crate::variables::units::*;
 use crate::variables::{Meta, Num};
@@ -798,12 +798,23 @@ impl Hybrid<NX> for Clutch {
 
     /// The normal force as a physical signal and either the clutch locked (the shafts at their
     /// common acceleration whatever the friction model; a thermal mass heated by `Q_H` alone,
-    /// linearly in time) or fixed friction coefficients (no thermal model): with held inputs
-    /// the motion is known in closed form ([`friction_clutch::motion`]).
+    /// linearly in time, with a Linear temperature table) or fixed friction coefficients (no
+    /// thermal model): with held inputs the motion is known in closed form
+    /// ([`friction_clutch::motion`]).
     fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
         let locked = self.mode.clutch == ClutchMode::Locked;
         let fixed = matches!(self.p.coefficients, Coefficients::Fixed { .. });
-        if self.p.linkage.is_some() || !(locked || fixed) {
+        // Locked and heated, the static limit follows the temperature table: a Linear one is
+        // monotone in time within its interval, a Smooth (makima) piece need not be, and its
+        // indicators could turn within one piece.
+        let static_limit_monotone = match &self.p.coefficients {
+            Coefficients::Temperature { mu_s, .. }
+            | Coefficients::TemperatureVelocity { mu_s, .. } => {
+                mu_s.interpolation() == Interpolation::Linear
+            }
+            _ => true,
+        };
+        if self.p.linkage.is_some() || !((locked && static_limit_monotone) || fixed) {
             return None;
         }
         let (tau_k, heating) = if locked {

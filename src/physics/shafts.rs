@@ -81,7 +81,9 @@ impl Shafts {
 /// `+-(c/J) W1` to its constant acceleration, and the dissipated energy is
 /// `integral of -tau w = -tau0 W1 + c integral of w^2`, with
 /// `integral of w^2 = w0^2 t + 2 w0 w0' t^2 phi_2(-k t) + w0'^2 t^3 2 (2 phi_3(-2 k t) - phi_3(-k t))`.
-/// Written with `phi_n`, every term stays accurate as `k t` goes to 0 (no `1/k`).
+/// Written with `phi_n`, every term stays accurate as `k t` goes to 0 (no `1/k`); beyond
+/// `k t = 1` the same integrals are taken about the slip's limit `a / k`, where they stay
+/// accurate however stiff the drag.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Motion {
     w_base: f64,
@@ -168,21 +170,13 @@ impl Motion {
 
     /// The state `dt` after the start.
     pub fn at(&self, dt: f64) -> MotionAt {
-        let z = -self.k * dt;
-        let (p2, p3) = phi23(z);
-        let (w0, w0_dot) = (self.w, self.w_dot);
-        let dt2 = dt * dt;
-        let w1 = w0 * dt + w0_dot * dt2 * p2;
-        let w2 = 0.5 * w0 * dt2 + w0_dot * dt2 * dt * p3;
-        let loss = if self.c == 0.0 {
-            -self.tau0 * w1
+        let (w1, w2, w_sq) = if self.k * dt > 1.0 {
+            self.integrals_about_the_limit(dt)
         } else {
-            let (_, q3) = phi23(2.0 * z);
-            let w_sq = w0 * w0 * dt
-                + 2.0 * w0 * w0_dot * dt2 * p2
-                + w0_dot * w0_dot * dt2 * dt * 2.0 * (2.0 * q3 - p3);
-            -self.tau0 * w1 + self.c * w_sq
+            self.integrals_from_the_start(dt)
         };
+        let dt2 = dt * dt;
+        let loss = -self.tau0 * w1 + if self.c == 0.0 { 0.0 } else { self.c * w_sq };
         MotionAt {
             w_base: self.w_base + self.a_base * dt + self.v_base * w1,
             w_follower: self.w_follower + self.a_follower * dt + self.v_follower * w1,
@@ -192,6 +186,46 @@ impl Motion {
                 + self.v_follower * w2,
             loss,
         }
+    }
+
+    /// The slip's integral, second integral and the integral of its square over `[0, dt]`
+    /// from the start: `W1 = w0 t + w0' t^2 phi_2`, `W2 = w0 t^2/2 + w0' t^3 phi_3`,
+    /// `w0^2 t + 2 w0 w0' t^2 phi_2 + w0'^2 t^3 2 (2 phi_3(-2 k t) - phi_3)` (`phi_n` of
+    /// `-k t`), accurate while `k t <= 1`: beyond, the terms grow apart from their sum (which
+    /// tends to the limit's `w_inf t`), and their rounding with them.
+    fn integrals_from_the_start(&self, dt: f64) -> (f64, f64, f64) {
+        let z = -self.k * dt;
+        let (p2, p3) = phi23(z);
+        let (w0, w0_dot) = (self.w, self.w_dot);
+        let dt2 = dt * dt;
+        let w1 = w0 * dt + w0_dot * dt2 * p2;
+        let w2 = 0.5 * w0 * dt2 + w0_dot * dt2 * dt * p3;
+        let w_sq = if self.c == 0.0 {
+            0.0
+        } else {
+            let (_, q3) = phi23(2.0 * z);
+            w0 * w0 * dt
+                + 2.0 * w0 * w0_dot * dt2 * p2
+                + w0_dot * w0_dot * dt2 * dt * 2.0 * (2.0 * q3 - p3)
+        };
+        (w1, w2, w_sq)
+    }
+
+    /// The same integrals about the slip's limit `w_inf = a / k` (where `w' = a - k w` is
+    /// zero), for `k t > 1`: `w = w_inf + d e^(-k t)` with `d = w0 - w_inf`, so `W1 = w_inf t +
+    /// d E_k`, `W2 = w_inf t^2/2 + d (t - E_k)/k` and the square's integral `w_inf^2 t + 2 w_inf
+    /// d E_k + d^2 E_2k`, with `E_k = (1 - e^(-k t))/k`: every term bounded by the limit's
+    /// part, however stiff the drag.
+    fn integrals_about_the_limit(&self, dt: f64) -> (f64, f64, f64) {
+        let k = self.k;
+        let w_inf = (self.a_follower - self.a_base) / k;
+        let d = self.w - w_inf;
+        let e1 = -libm::expm1(-k * dt) / k;
+        let e2 = -libm::expm1(-2.0 * k * dt) / (2.0 * k);
+        let w1 = w_inf * dt + d * e1;
+        let w2 = 0.5 * w_inf * dt * dt + d * (dt - e1) / k;
+        let w_sq = w_inf * w_inf * dt + 2.0 * w_inf * d * e1 + d * d * e2;
+        (w1, w2, w_sq)
     }
 
     /// The time after the start at which the slip reaches `target`, if it does: `w0 + w0' E =
@@ -348,6 +382,38 @@ mod tests {
         assert!((at.w_follower - at.w_base + 20.0).abs() < 1e-9);
         assert_eq!(m.slip_reaches(-10.0), None, "beyond the limit");
         assert_eq!(m.slip_reaches(-100.0), None, "behind the start");
+    }
+
+    #[test]
+    fn stiff_drag_dissipates_at_the_steady_rate_after_its_transient() {
+        // c = 1e9 N.m.s/rad: k = c (1/J_b + 1/J_f) = 2.5e10 /s. Held torques drive the slip to
+        // w_inf = a / k, where the clutch torque tau0 - c w_inf leaves no slip acceleration,
+        // and from then on (k t = 2.5e7 here) the dissipation is -tau w_inf at that torque.
+        let (tau_b, tau_f, tau0, c) = (1e7, -2.0, -3.0, 1e9);
+        let m = Motion::slipping(&S, tau_b, tau_f, tau0, c, 100.0, 10.0);
+        let a = (tau_f + tau0) / S.j_follower - (tau_b - tau0) / S.j_base;
+        let w_inf = a / (c * (1.0 / S.j_base + 1.0 / S.j_follower));
+        let rate = -(tau0 - c * w_inf) * w_inf;
+        let (early, late) = (m.at(1e-3), m.at(2e-3));
+        let slip = late.w_follower - late.w_base;
+        // The slip is the difference of speeds of some 1e5 rad/s: exact to their round-off.
+        let round_off = 4.0 * f64::EPSILON * late.w_base.abs().max(late.w_follower.abs());
+        assert!((slip - w_inf).abs() <= round_off, "{slip} vs {w_inf}");
+        let loss = late.loss - early.loss;
+        assert!(
+            rate > 0.0 && (loss - rate * 1e-3).abs() <= 1e-9 * rate * 1e-3,
+            "{loss}"
+        );
+        // Both forms agree where they meet (k t = 1).
+        let m = dragged().0;
+        let t = 1.0 / 12.5;
+        let (a1, a2) = (
+            m.integrals_from_the_start(t),
+            m.integrals_about_the_limit(t),
+        );
+        for (x, y) in [(a1.0, a2.0), (a1.1, a2.1), (a1.2, a2.2)] {
+            assert!((x - y).abs() <= 1e-12 * x.abs(), "{x} vs {y}");
+        }
     }
 
     #[test]

@@ -448,6 +448,12 @@ impl Table1 {
         self.extrapolation
     }
 
+    /// The interpolation method: a Linear table is linear, so monotone, in its argument within
+    /// each region.
+    pub fn interpolation(&self) -> Interpolation {
+        self.interpolation
+    }
+
     /// Value of the piece belonging to region `seg` (from [`Axis::segment`]) at `arg`.
     ///
     /// `arg` may lie outside that region: the piece's polynomial is continued, so the result is

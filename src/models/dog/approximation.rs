@@ -21,7 +21,7 @@ use crate::integrator::{
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
-use crate::physics::table::{Axis, Table1};
+use crate::physics::table::{Axis, Interpolation, Table1};
 use crate::physics::thermal::ThermalMass;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
@@ -502,13 +502,20 @@ impl Hybrid<NX> for Clutch {
     }
 
     /// The position prescribed by `x_S` and either the clutch locked (a thermal mass heated by
-    /// `Q_T` alone, linearly in time) or a constant maximum torque: with held inputs the lever
+    /// `Q_T` alone, linearly in time, with a Linear `T_max_vector` table) or a constant maximum
+    /// torque: with held inputs the lever
     /// and so the friction torque are constant in each mode, and the motion is known in closed
     /// form ([`friction_clutch::motion`]).
     fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
         let locked = self.mode.clutch == ClutchMode::Locked;
         let constant = matches!(self.p.max_torque, MaxTorque::Constant(_));
-        if self.p.port.is_some() || !(locked || constant) {
+        // Locked and heated, the limit follows T_max_vector: monotone in time within an
+        // interval only for a Linear table (a makima piece may turn).
+        let limit_monotone = match &self.p.max_torque {
+            MaxTorque::Thermal { table, .. } => table.interpolation() == Interpolation::Linear,
+            MaxTorque::Constant(_) => true,
+        };
+        if self.p.port.is_some() || !((locked && limit_monotone) || constant) {
             return None;
         }
         let (tau_k, heating) = match (&self.p.max_torque, locked) {
