@@ -38,7 +38,6 @@ default tolerance of 1e-6.
 import importlib.util
 import math
 import os
-import socket
 import subprocess
 import sys
 import zipfile
@@ -53,7 +52,7 @@ from distributed import Client, LocalCluster
 
 from conftest import ROOT, r_eff as conftest_r_eff
 # scripts/ (conftest.py puts it on sys.path)
-from clutch_sweep import SweepError
+from clutch_sweep import SweepError, cluster
 from clutch_sweep.cluster import connect, run_dask
 from clutch_sweep.design import build_design
 from clutch_sweep.plots import display, remove_plots
@@ -101,7 +100,8 @@ PATIENT = {"distributed.comm.timeouts.connect": "300s", "distributed.comm.timeou
 @pytest.fixture(scope="module")
 def client():
     with dask.config.set(PATIENT):
-        client = connect(None, workers=2, timeout=10)
+        # A local cluster: `timeout` applies to a remote scheduler only.
+        client = connect(None, workers=2, timeout=None)
     yield client
     client.close()
     client.cluster.close()
@@ -344,13 +344,21 @@ def test_bad_range_syntax(cone_md, grid, expected):
         build_design(cone_md, "Cone.fmu", grid=[grid])
 
 
-def test_unreachable_scheduler_is_one_message():
-    with socket.socket() as s:  # a port nobody listens on
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    address = f"tcp://127.0.0.1:{port}"
+def test_unreachable_scheduler_is_one_message(monkeypatch):
+    # distributed gives up on an unreachable scheduler after `timeout` seconds with an OSError;
+    # the test stands in for that failure rather than wait for a clock, and checks what the
+    # sweep makes of it (it reads no clock itself).
+    address = "tcp://127.0.0.1:9"
+    seen = {}
+
+    def unreachable(scheduler, timeout):
+        seen.update(scheduler=scheduler, timeout=timeout)
+        raise OSError(f"Timed out trying to connect to {scheduler} after {timeout} s")
+
+    monkeypatch.setattr(cluster, "Client", unreachable)
     with pytest.raises(SweepError, match=f"cannot reach the Dask scheduler at {address} within 1 s"):
         connect(address, workers=None, timeout=1)
+    assert seen == {"scheduler": address, "timeout": 1}
 
 
 def test_cli_error_is_one_message_and_exit_status_2():
