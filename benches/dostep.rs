@@ -42,9 +42,10 @@
 //! with the packed one's, so that both see the same machine load; the table adds its median
 //! and the ratio packed / LIB of the medians.
 
+mod common;
+
 use std::collections::HashMap;
 use std::ffi::CString;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::ptr;
 use std::time::Instant;
@@ -55,24 +56,11 @@ use clutch_fmu::models::dog::Dog;
 use fmi_sys::fmi2::logger::callback_logger_handler;
 use fmi_sys::fmi2::*;
 
+use common::{resolve, timer_overhead};
+
 const REPETITIONS: usize = 31;
 const STEP_SIZES: [f64; 3] = [1e-4, 1e-3, 1e-2];
 const OK: fmi2Status = fmi2Status_fmi2OK;
-
-/// Prints what the FMU logs (only warnings and errors can occur with loggingOn = 0).
-struct StderrLogger;
-
-impl log::Log for StderrLogger {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        eprintln!("[{} {}] {}", record.level(), record.target(), record.args());
-    }
-    fn flush(&self) {}
-}
-
-static LOGGER: StderrLogger = StderrLogger;
 
 /// Which FMU a scenario runs.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -369,50 +357,11 @@ struct Fmu {
     vrs: HashMap<String, u32>,
 }
 
-fn resolve<T: Copy, E: std::fmt::Display>(f: &Result<T, E>, name: &str) -> T {
-    match f {
-        Ok(f) => *f,
-        Err(e) => panic!("{name} is not exported by the packed library: {e}"),
-    }
-}
-
-/// The attribute `guid="..."` of a modelDescription.xml.
-fn guid_of(xml: &str) -> Option<&str> {
-    let start = xml.find(" guid=\"")? + " guid=\"".len();
-    let len = xml[start..].find('"')?;
-    Some(&xml[start..start + len])
-}
-
 impl Fmu {
     /// Extracts `binaries/linux64/<id>.so` of `fmu` into `dir` and loads it.
     fn extract<M: Model>(fmu: &Path, dir: &Path) -> Fmu {
-        let id = M::description().info.identifier;
-        let file = std::fs::File::open(fmu)
-            .unwrap_or_else(|e| panic!("{}: {e} (run scripts/build first)", fmu.display()));
-        let mut archive = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
-        let mut xml = String::new();
-        archive
-            .by_name("modelDescription.xml")
-            .expect("modelDescription.xml in the FMU")
-            .read_to_string(&mut xml)
-            .expect("modelDescription.xml is UTF-8");
-        let guid = guid_of(&xml).expect("a guid attribute").to_owned();
-        assert_eq!(
-            guid,
-            M::description().guid,
-            "{} is not the FMU of this source tree: run scripts/build",
-            fmu.display()
-        );
-        let mut binary = Vec::new();
-        let so = format!("binaries/linux64/{id}.so");
-        archive
-            .by_name(&so)
-            .unwrap_or_else(|e| panic!("{so} in the FMU: {e}"))
-            .read_to_end(&mut binary)
-            .expect("the binary can be read");
-        std::fs::create_dir_all(dir).expect("a temporary directory");
-        let path = dir.join(format!("{id}.so"));
-        std::fs::write(&path, &binary).expect("the binary can be written");
+        let d = M::description();
+        let (path, _) = common::extract(fmu, d.info.identifier, &d.guid, dir);
         Fmu::load::<M>(&path)
     }
 
@@ -422,21 +371,23 @@ impl Fmu {
         let binding = unsafe { Fmi2Binding::new(path) }
             .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
         Fmu {
-            instantiate: resolve(&binding.fmi2Instantiate, "fmi2Instantiate"),
-            free: resolve(&binding.fmi2FreeInstance, "fmi2FreeInstance"),
-            setup: resolve(&binding.fmi2SetupExperiment, "fmi2SetupExperiment"),
+            instantiate: resolve(&binding.fmi2Instantiate, "fmi2Instantiate", path),
+            free: resolve(&binding.fmi2FreeInstance, "fmi2FreeInstance", path),
+            setup: resolve(&binding.fmi2SetupExperiment, "fmi2SetupExperiment", path),
             enter_init: resolve(
                 &binding.fmi2EnterInitializationMode,
                 "fmi2EnterInitializationMode",
+                path,
             ),
             exit_init: resolve(
                 &binding.fmi2ExitInitializationMode,
                 "fmi2ExitInitializationMode",
+                path,
             ),
-            set_real: resolve(&binding.fmi2SetReal, "fmi2SetReal"),
-            set_integer: resolve(&binding.fmi2SetInteger, "fmi2SetInteger"),
-            get_boolean: resolve(&binding.fmi2GetBoolean, "fmi2GetBoolean"),
-            do_step: resolve(&binding.fmi2DoStep, "fmi2DoStep"),
+            set_real: resolve(&binding.fmi2SetReal, "fmi2SetReal", path),
+            set_integer: resolve(&binding.fmi2SetInteger, "fmi2SetInteger", path),
+            get_boolean: resolve(&binding.fmi2GetBoolean, "fmi2GetBoolean", path),
+            do_step: resolve(&binding.fmi2DoStep, "fmi2DoStep", path),
             _binding: binding,
             guid: CString::new(M::description().guid.as_str()).expect("GUID without NUL"),
             callbacks: Box::new(fmi2CallbackFunctions {
@@ -551,28 +502,14 @@ impl Fmu {
     }
 }
 
-/// Median, min and max.
+/// Median, minimum and maximum of a sample.
 fn stats(values: &[f64]) -> (f64, f64, f64) {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    let median = if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    };
-    (median, v[0], v[n - 1])
-}
-
-/// Median cost of `Instant::now()` + `elapsed()`, the overhead in per-step timings.
-fn timer_overhead() -> f64 {
-    let samples: Vec<f64> = (0..10_001)
-        .map(|_| {
-            let start = Instant::now();
-            start.elapsed().as_nanos() as f64
-        })
-        .collect();
-    stats(&samples).0
+    let (min, max) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    (common::median(values), min, max)
 }
 
 fn main() {
@@ -589,8 +526,7 @@ fn main() {
             other => panic!("unknown or repeated argument {other} (the bench takes --compare LIB)"),
         }
     }
-    log::set_logger(&LOGGER).expect("the only logger");
-    log::set_max_level(log::LevelFilter::Warn);
+    common::log_warnings_to_stderr();
 
     let fmus = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu");
     let dir: PathBuf =

@@ -61,9 +61,10 @@
 //! No logging (loggingOn = 0); a logger that prints warnings and errors is installed so that a
 //! failure is explained. Nothing is pinned to a core.
 
+mod common;
+
 use std::ffi::CString;
 use std::hint::black_box;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::ptr;
@@ -77,6 +78,8 @@ use fmi_sys::fmi2::logger::callback_logger_handler;
 use fmi_sys::fmi2::*;
 use serde::Deserialize;
 use serde::de::IgnoredAny;
+
+use common::{extract, median, resolve, timer_overhead};
 
 const REPETITIONS: usize = 31;
 /// The communication step of every configuration.
@@ -113,21 +116,6 @@ const SERIALIZES: Work = Work {
 };
 const OK: fmi2Status = fmi2Status_fmi2OK;
 
-/// Prints what an FMU logs (only warnings and errors can occur with loggingOn = 0).
-struct StderrLogger;
-
-impl log::Log for StderrLogger {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        eprintln!("[{} {}] {}", record.level(), record.target(), record.args());
-    }
-    fn flush(&self) {}
-}
-
-static LOGGER: StderrLogger = StderrLogger;
-
 /// The function pointer inside bindgen's `Option<unsafe extern "C" fn ..>` of a
 /// `fmi2XxxTYPE`.
 trait FnOf {
@@ -136,13 +124,6 @@ trait FnOf {
 
 impl<F: Copy> FnOf for Option<F> {
     type F = F;
-}
-
-fn resolve<T: Copy, E: std::fmt::Display>(f: &Result<T, E>, name: &str, lib: &Path) -> T {
-    match f {
-        Ok(f) => *f,
-        Err(e) => panic!("{name} is not exported by {}: {e}", lib.display()),
-    }
 }
 
 /// `Api`: the FMI functions the master calls, resolved once (the loader's methods look the
@@ -827,35 +808,6 @@ impl Unit {
     }
 }
 
-/// The FMU's modelDescription.xml, its `binaries/linux64/<id>.so` extracted into `dir`.
-fn extract(fmu: &Path, id: &str, guid: &str, dir: &Path) -> (PathBuf, String) {
-    let file = std::fs::File::open(fmu)
-        .unwrap_or_else(|e| panic!("{}: {e} (run scripts/build first)", fmu.display()));
-    let mut archive = zip::ZipArchive::new(file).expect("the FMU is a zip archive");
-    let mut xml = String::new();
-    archive
-        .by_name("modelDescription.xml")
-        .expect("modelDescription.xml in the FMU")
-        .read_to_string(&mut xml)
-        .expect("modelDescription.xml is UTF-8");
-    assert!(
-        xml.contains(&format!(" guid=\"{guid}\"")),
-        "{} is not the FMU of this source tree: run scripts/build",
-        fmu.display()
-    );
-    let mut binary = Vec::new();
-    let so = format!("binaries/linux64/{id}.so");
-    archive
-        .by_name(&so)
-        .unwrap_or_else(|e| panic!("{so} in the FMU: {e}"))
-        .read_to_end(&mut binary)
-        .expect("the binary can be read");
-    std::fs::create_dir_all(dir).expect("a temporary directory");
-    let path = dir.join(format!("{id}.so"));
-    std::fs::write(&path, &binary).expect("the binary can be written");
-    (path, xml)
-}
-
 /// The folder of the official FMI 2.0 headers, which ship with the fmi-sys crate.
 fn fmi_headers() -> PathBuf {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
@@ -944,29 +896,6 @@ fn time_batches(work: &Work, mut call: impl FnMut() -> fmi2Status) -> (f64, fmi2
     (median(&figures), worst)
 }
 
-/// Median cost of `Instant::now()` + `elapsed()`, the timer's overhead in each batch.
-fn timer_overhead() -> f64 {
-    let samples: Vec<f64> = (0..10_001)
-        .map(|_| {
-            let start = Instant::now();
-            black_box(start.elapsed()).as_nanos() as f64
-        })
-        .collect();
-    median(&samples)
-}
-
-/// Median of a sample.
-fn median(values: &[f64]) -> f64 {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 /// The interquartile range over the median.
 fn relative_iqr(values: &[f64]) -> f64 {
     let mut v = values.to_vec();
@@ -1013,8 +942,7 @@ fn main() {
             other => panic!("unknown argument {other} (the bench takes --repetitions R)"),
         }
     }
-    log::set_logger(&LOGGER).expect("the only logger");
-    log::set_max_level(log::LevelFilter::Warn);
+    common::log_warnings_to_stderr();
 
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let floor_dir = root.join("benches/floor");

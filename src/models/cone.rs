@@ -181,6 +181,10 @@ const E_LOSS: usize = 4;
 /// Temperature of the thermal mass (constant in the non-thermal friction models).
 const TEMP: usize = 5;
 const NX: usize = 6;
+const _: () = assert!(matches!(
+    friction_clutch::SHAFT_STATE,
+    (PHI_B, PHI_F, W_B, W_F, E_LOSS, TEMP)
+));
 // The shift linkage position is no integrator state: it follows its exact trajectory
 // (`Clutch::linkage_path`, physics::linkage).
 
@@ -834,16 +838,7 @@ impl Hybrid<NX> for Clutch {
             (x0[W_B], x0[W_F]),
             self.p.w_tol,
         );
-        let flow = move |t: f64| {
-            let m = motion.at(t - t0);
-            let mut x = x0;
-            (x[W_B], x[W_F]) = (m.w_base, m.w_follower);
-            x[PHI_B] += m.dphi_base;
-            x[PHI_F] += m.dphi_follower;
-            x[E_LOSS] += m.loss;
-            x[TEMP] += heating * (t - t0);
-            x
-        };
+        let flow = move |t: f64| friction_clutch::follow(&motion, (t0, x0), heating, t);
         Some(Exact { flow, span })
     }
 }

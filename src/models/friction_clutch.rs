@@ -7,6 +7,11 @@
 use crate::integrator::{StepError, Transition};
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::shafts::{Motion, Shafts};
+
+/// The state layout of the models whose motion [`follow`] gives (the Cone, the Dog's two-mode
+/// and friction-approximation models; each asserts it): `[phi_base, phi_follower, w_base,
+/// w_follower, E_loss]`, then the temperature where there is a thermal mass.
+pub const SHAFT_STATE: (usize, usize, usize, usize, usize, usize) = (0, 1, 2, 3, 4, 5);
 use crate::variables::Num;
 
 use super::shared::HeldInputs;
@@ -137,4 +142,26 @@ pub fn motion(
     );
     let span = motion.slip_reaches(-s * 0.5 * w_tol);
     (motion, span.unwrap_or(f64::INFINITY))
+}
+
+/// The state `t - t0` after `(t0, x0)` along `motion`, in the layout [`SHAFT_STATE`]: speeds,
+/// angles turned, energy dissipated, and the temperature (where the layout has one) rising at
+/// `heating` K/s.
+pub fn follow<const N: usize>(
+    motion: &Motion,
+    (t0, x0): (f64, [f64; N]),
+    heating: f64,
+    t: f64,
+) -> [f64; N] {
+    let (phi_b, phi_f, w_b, w_f, e_loss, temp) = SHAFT_STATE;
+    let m = motion.at(t - t0);
+    let mut x = x0;
+    (x[w_b], x[w_f]) = (m.w_base, m.w_follower);
+    x[phi_b] += m.dphi_base;
+    x[phi_f] += m.dphi_follower;
+    x[e_loss] += m.loss;
+    if let Some(temperature) = x.get_mut(temp) {
+        *temperature += heating * (t - t0);
+    }
+    x
 }

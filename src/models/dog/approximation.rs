@@ -40,6 +40,10 @@ const E_LOSS: usize = 4;
 /// Temperature of the thermal mass (constant without the thermal port).
 const TEMP: usize = 5;
 const NX: usize = 6;
+const _: () = assert!(matches!(
+    friction_clutch::SHAFT_STATE,
+    (PHI_R, PHI_H, W_R, W_H, E_LOSS, TEMP)
+));
 
 /// Maximum transmitted torque: constant, or over temperature with the thermal port.
 // The table makes one variant large; boxing it would put the model state on the heap, and that
@@ -533,16 +537,7 @@ impl Hybrid<NX> for Clutch {
             (x0[W_R], x0[W_H]),
             self.p.w_tol,
         );
-        let flow = move |t: f64| {
-            let m = motion.at(t - t0);
-            let mut x = x0;
-            (x[W_R], x[W_H]) = (m.w_base, m.w_follower);
-            x[PHI_R] += m.dphi_base;
-            x[PHI_H] += m.dphi_follower;
-            x[E_LOSS] += m.loss;
-            x[TEMP] += heating * (t - t0);
-            x
-        };
+        let flow = move |t: f64| friction_clutch::follow(&motion, (t0, x0), heating, t);
         Some(Exact { flow, span })
     }
 }

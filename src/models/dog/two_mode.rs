@@ -15,6 +15,7 @@ use crate::physics::shafts::{Motion, Shafts};
 use serde::{Deserialize, Serialize};
 
 use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shafts, start_speeds};
+use crate::models::friction_clutch;
 use crate::models::running::{self, System};
 use crate::models::shared::{HeldInputs, finite, positive, shaft_tolerances};
 
@@ -24,6 +25,10 @@ const W_R: usize = 2;
 const W_H: usize = 3;
 const E_LOSS: usize = 4;
 const NX: usize = 5;
+const _: () = assert!(matches!(
+    friction_clutch::SHAFT_STATE,
+    (PHI_R, PHI_H, W_R, W_H, E_LOSS, _)
+));
 
 /// How the engagement is commanded.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -186,14 +191,7 @@ impl Hybrid<NX> for Clutch {
         } else {
             Motion::slipping(shafts, tau_r, tau_h, 0.0, 0.0, x0[W_R], x0[W_H])
         };
-        let flow = move |t: f64| {
-            let m = motion.at(t - t0);
-            let mut x = x0;
-            (x[W_R], x[W_H]) = (m.w_base, m.w_follower);
-            x[PHI_R] += m.dphi_base;
-            x[PHI_H] += m.dphi_follower;
-            x
-        };
+        let flow = move |t: f64| friction_clutch::follow(&motion, (t0, x0), 0.0, t);
         Some(Exact {
             flow,
             span: f64::INFINITY,
