@@ -54,22 +54,27 @@ fn allocations_in(f: impl FnOnce()) -> usize {
     COUNT.with(Cell::get)
 }
 
+/// Initializes `instance` (start time 0) and counts the allocations of `steps` steps of 1 ms.
+fn allocations_in_steps(instance: &mut dyn Component, steps: usize) -> usize {
+    instance.setup_experiment(None, 0.0, None).unwrap();
+    instance.enter_initialization_mode().unwrap();
+    instance.exit_initialization_mode().unwrap();
+    let mut t = 0.0;
+    allocations_in(|| {
+        for _ in 0..steps {
+            instance.enter(Function::DoStep).unwrap();
+            instance.do_step(t, 1e-3).unwrap();
+            t += 1e-3;
+        }
+    })
+}
+
 #[test]
 fn every_registered_model_steps_without_allocating_in_its_default_configuration() {
     for m in MODELS {
         let log = Logger::new(None, c"no-alloc".into(), false);
         let mut instance = m.instantiate(log);
-        instance.setup_experiment(None, 0.0, None).unwrap();
-        instance.enter_initialization_mode().unwrap();
-        instance.exit_initialization_mode().unwrap();
-        let mut t = 0.0;
-        let n = allocations_in(|| {
-            for _ in 0..300 {
-                instance.enter(Function::DoStep).unwrap();
-                instance.do_step(t, 1e-3).unwrap();
-                t += 1e-3;
-            }
-        });
+        let n = allocations_in_steps(&mut *instance, 300);
         assert_eq!(n, 0, "{}: {n} allocations in 300 steps", m.identifier());
     }
 }
@@ -143,17 +148,7 @@ fn do_step_allocates_nothing_in_any_configuration() {
                 instance
                     .set(Function::SetReal, &reals, &|i| Value::Real(values[i]))
                     .unwrap();
-                instance.setup_experiment(None, 0.0, None).unwrap();
-                instance.enter_initialization_mode().unwrap();
-                instance.exit_initialization_mode().unwrap();
-                let mut t = 0.0;
-                let n = allocations_in(|| {
-                    for _ in 0..400 {
-                        instance.enter(Function::DoStep).unwrap();
-                        instance.do_step(t, 1e-3).unwrap();
-                        t += 1e-3;
-                    }
-                });
+                let n = allocations_in_steps(&mut instance, 400);
                 assert_eq!(
                     n, 0,
                     "model {model}, interpolation {interpolation}, linkage {linkage}"
@@ -244,17 +239,7 @@ fn dog_do_step_allocates_nothing() {
                 Value::Boolean(true)
             })
             .unwrap();
-        instance.setup_experiment(None, 0.0, None).unwrap();
-        instance.enter_initialization_mode().unwrap();
-        instance.exit_initialization_mode().unwrap();
-        let mut t = 0.0;
-        let n = allocations_in(|| {
-            for _ in 0..300 {
-                instance.enter(Function::DoStep).unwrap();
-                instance.do_step(t, 1e-3).unwrap();
-                t += 1e-3;
-            }
-        });
+        let n = allocations_in_steps(&mut instance, 300);
         assert_eq!(n, 0, "{ints:?}");
         let mut engaged = false;
         instance
