@@ -132,6 +132,7 @@ pub unsafe fn free_state_handle(s: fmi2FMUstate) -> bool {
 ///
 /// # Safety
 /// As for [`handle`].
+#[inline(always)]
 pub unsafe fn with_instance(
     c: fmi2Component,
     function: Function,

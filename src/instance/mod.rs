@@ -21,9 +21,7 @@ use serde::de::DeserializeOwned;
 use crate::integrator::StepReport;
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
-use crate::variables::{
-    Access, Accesses, Causality, Num, Role, Roles, Scalar, Value, Values, VariableTable,
-};
+use crate::variables::{Causality, Num, Role, Roles, Scalar, Value, Values, VariableTable};
 use lifecycle::{Function, State};
 use snapshot::Snapshot;
 
@@ -298,32 +296,19 @@ impl<M: Model> Instance<M> {
         self.table
     }
 
-    /// Refuses value reference `vr` of `function`, whose access is `access` (`None`: no such
-    /// variable), as [`VariableTable::check`] found: logs the message naming the variable and
-    /// the rule, and returns `fmi2Error`.
+    /// Refuses value reference `vr` of `function`, as [`VariableTable::check`] found: logs the
+    /// message naming the variable and the rule, and returns `fmi2Error`.
     #[cold]
     #[inline(never)]
-    fn refuse(
-        &mut self,
-        function: Function,
-        vr: u32,
-        access: Option<Access>,
-        setting: bool,
-    ) -> Status {
-        let message = self.refusal(function, vr, access, setting);
+    fn refuse(&mut self, function: Function, vr: u32, setting: bool) -> Status {
+        let message = self.refusal(function, vr, setting);
         self.fail(function, &message)
     }
 
-    fn refusal(
-        &self,
-        function: Function,
-        vr: u32,
-        access: Option<Access>,
-        setting: bool,
-    ) -> String {
+    fn refusal(&self, function: Function, vr: u32, setting: bool) -> String {
         let base = function.base_type().expect("a getter or setter");
         let table = self.table();
-        let Some(access) = access else {
+        let Some(access) = table.access(vr) else {
             return format!(
                 "value reference {vr} does not exist (this FMU has value references 0 to {})",
                 table.len() - 1
@@ -387,9 +372,9 @@ impl<M: Model> Instance<M> {
         let base = function.base_type().expect("a getter");
         let met = self
             .table
-            .check(vr, Accesses::of(base, ANY_ROLE))
-            .map_err(|(r, access)| self.refuse(function, r, access, false))?;
-        let reads_outputs = met.any_role(Roles::NONE.with(Role::Output));
+            .check(base, vr, ANY_ROLE)
+            .map_err(|r| self.refuse(function, r, false))?;
+        let reads_outputs = met.meets(Roles::NONE.with(Role::Output));
         if self.state == State::InitializationMode && reads_outputs {
             self.preview_outputs().map_err(|m| {
                 self.fail(function, &format!("outputs cannot be computed yet: {m}"))
@@ -409,9 +394,9 @@ impl<M: Model> Instance<M> {
         let base = function.base_type().expect("a setter");
         let met = self
             .table
-            .check(vr, Accesses::of(base, settable_in(self.state)))
-            .map_err(|(r, access)| self.refuse(function, r, access, true))?;
-        if self.state == State::StepComplete && met.any_role(PARAMETERS) {
+            .check(base, vr, settable_in(self.state))
+            .map_err(|r| self.refuse(function, r, true))?;
+        if self.state == State::StepComplete && met.meets(PARAMETERS) {
             return self.retune_with(function, vr, write);
         }
         for (i, &r) in vr.iter().enumerate() {

@@ -204,7 +204,9 @@ pub fn decide_mode<S: Hybrid<N>, const N: usize>(
 /// if nothing has changed in between (the caller clears `settled` whenever it changes the
 /// system, its inputs or its state), starts from them instead of running the event iteration
 /// again: no indicator is violated or on its boundary, so the mode holds. Debug builds check
-/// that the event iteration would change nothing.
+/// that the event iteration would change nothing. The indicators are worked on where they
+/// lie (a copy of them per piece, moved through the stack, cost about a tenth of a settled
+/// step).
 pub fn advance<S: Hybrid<N> + Clone, const N: usize>(
     sys: &mut S,
     solver: &mut Dopri5<N>,
@@ -214,22 +216,41 @@ pub fn advance<S: Hybrid<N> + Clone, const N: usize>(
     settled: &mut Option<Indicators>,
 ) -> Result<(), StepError> {
     report.clear();
-    let (mut detect, mut g0) = match settled.take() {
-        Some(g0) => {
-            debug_assert!(
-                matches!(sys.clone().next_mode(*t, &mut x.clone()), Ok(None)),
-                "a settled mode changed at t = {t} without a change of system, inputs or state"
-            );
-            (true, g0)
+    let was_settled = settled.is_some();
+    let g0 = settled.get_or_insert(Indicators::NONE);
+    let outcome = advance_from(sys, solver, (t, x), t_end, report, (was_settled, g0));
+    match outcome {
+        Ok(true) => {}
+        Ok(false) | Err(_) => *settled = None,
+    }
+    outcome.map(|_| ())
+}
+
+/// [`advance`] from the indicators `g0` at `t` when `was_settled`, else from the mode
+/// decided first: `true` when the step ended settled, with its indicators in `g0`.
+fn advance_from<S: Hybrid<N> + Clone, const N: usize>(
+    sys: &mut S,
+    solver: &mut Dopri5<N>,
+    (t, x): (&mut f64, &mut [f64; N]),
+    t_end: f64,
+    report: &mut StepReport,
+    (was_settled, g0): (bool, &mut Indicators),
+) -> Result<bool, StepError> {
+    let mut detect = if was_settled {
+        debug_assert!(
+            matches!(sys.clone().next_mode(*t, &mut x.clone()), Ok(None)),
+            "a settled mode changed at t = {t} without a change of system, inputs or state"
+        );
+        true
+    } else {
+        let detect = decide_mode(sys, *t, x, report)?;
+        if !report.events().is_empty() || report.chatter.is_some() {
+            solver.restart();
         }
-        None => {
-            let detect = decide_mode(sys, *t, x, report)?;
-            if !report.events().is_empty() || report.chatter.is_some() {
-                solver.restart();
-            }
-            (detect, sys.indicators(*t, x))
-        }
+        *g0 = sys.indicators(*t, x);
+        detect
     };
+    let mut g1 = Indicators::NONE;
     let budget = solver.accepted + MAX_STEPS_PER_ADVANCE;
     // Pieces of closed-form motion count against the budget like integrator steps.
     let mut pieces = 0;
@@ -244,7 +265,7 @@ pub fn advance<S: Hybrid<N> + Clone, const N: usize>(
                 t = Num(*t)
             )));
         }
-        if let Some(piece) = exact_piece(&*sys, *t, *x, t_end, detect.then_some(&g0)) {
+        if let Some(piece) = exact_piece(&*sys, *t, *x, t_end, detect.then_some((&*g0, &mut g1))) {
             pieces += 1;
             // The integrator's stored derivative belongs to another state now.
             solver.restart();
@@ -252,12 +273,12 @@ pub fn advance<S: Hybrid<N> + Clone, const N: usize>(
                 Piece::Event(te, xe) => {
                     (*t, *x) = (te, xe);
                     detect = event_iteration_or_guard(sys, *t, x, report)?;
-                    g0 = sys.indicators(*t, x);
+                    *g0 = sys.indicators(*t, x);
                 }
-                Piece::End(t1, x1, g1) => {
+                Piece::End(t1, x1) => {
                     (*t, *x) = (t1, x1);
-                    if let Some(g1) = g1 {
-                        g0 = g1;
+                    if detect {
+                        *g0 = g1;
                     }
                 }
             }
@@ -266,64 +287,65 @@ pub fn advance<S: Hybrid<N> + Clone, const N: usize>(
         let step = solver.step_towards(sys, *t, x, t_end)?;
         debug_assert!(step.t > *t, "every accepted step advances time");
         if detect {
-            let g1 = sys.indicators(step.t, &step.x);
+            g1 = sys.indicators(step.t, &step.x);
             debug_assert_eq!(
                 g0.len, g1.len,
                 "the indicators' layout must depend on the mode only (they are compared by index)"
             );
             let dense = solver.dense();
             let at = |s: f64| sys.indicators(s, &dense.at(s));
-            if let Some((_, te)) = events::first_crossing(*t, &g0, step.t, &g1, at) {
+            if let Some((_, te)) = events::first_crossing(*t, g0, step.t, &g1, at) {
                 *x = dense.at(te);
                 *t = te;
                 solver.restart();
                 detect = event_iteration_or_guard(sys, *t, x, report)?;
-                g0 = sys.indicators(*t, x);
+                *g0 = sys.indicators(*t, x);
                 continue;
             }
-            g0 = g1;
+            *g0 = g1;
         }
         *t = step.t;
         *x = step.x;
     }
-    if detect && g0.values[..g0.len].iter().all(|&g| g > 0.0) {
-        *settled = Some(g0);
-    }
-    Ok(())
+    Ok(detect && g0.values[..g0.len].iter().all(|&g| g > 0.0))
 }
 
 /// Where a piece of closed-form motion ends ([`exact_piece`]).
 enum Piece<const N: usize> {
     /// At the first event within it: time and state.
     Event(f64, [f64; N]),
-    /// At the end of the step or of the flow's span: time, state and, when events are
-    /// detected, the indicators there.
-    End(f64, [f64; N], Option<Indicators>),
+    /// At the end of the step or of the flow's span: time and state (and, when events are
+    /// detected, the indicators there in the caller's buffer).
+    End(f64, [f64; N]),
 }
 
 /// Follows the closed-form motion of the mode from `(t, x)`, if the model knows it
 /// ([`Hybrid::exact`]), to `t_end` or the end of its span, and locates the first event on it
-/// when `g0` (the indicators at `t`) is given.
+/// when `events` gives the indicators at `t` (and a buffer for those at the piece's end,
+/// written when it ends without an event).
 fn exact_piece<S: Hybrid<N>, const N: usize>(
     sys: &S,
     t: f64,
     x: [f64; N],
     t_end: f64,
-    g0: Option<&Indicators>,
+    events: Option<(&Indicators, &mut Indicators)>,
 ) -> Option<Piece<N>> {
-    let exact = sys.exact(t, x)?;
+    // Borrowed where it was returned: moving it out would copy it (with `memcpy`: a motion,
+    // the start state and the span are some 160 bytes for the Cone).
+    let exact = sys.exact(t, x);
+    let exact = exact.as_ref()?;
     // A piece shorter than the events' location tolerance would not advance time.
     let span = exact.span.max(events::time_tolerance(t, t_end - t));
     let t1 = if span < t_end - t { t + span } else { t_end };
     let x1 = (exact.flow)(t1);
-    let Some(g0) = g0 else {
-        return Some(Piece::End(t1, x1, None));
+    let Some((g0, g1)) = events else {
+        return Some(Piece::End(t1, x1));
     };
-    let g1 = sys.indicators(t1, &x1);
+    *g1 = sys.indicators(t1, &x1);
     let at = |s: f64| sys.indicators(s, &(exact.flow)(s));
-    Some(match events::first_crossing(t, g0, t1, &g1, at) {
+    Some(match events::first_crossing(t, g0, t1, g1, at) {
         Some((_, te)) => Piece::Event(te, (exact.flow)(te)),
-        None => Piece::End(t1, x1, Some(g1)),
+        None => Piece::End(t1, x1),
     })
 }
 

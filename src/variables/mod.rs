@@ -500,7 +500,7 @@ impl Role {
     }
 }
 
-/// A set of [`Role`]s.
+/// A set of [`Role`]s, one bit each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Roles(u8);
 
@@ -509,6 +509,11 @@ impl Roles {
 
     pub const fn with(self, role: Role) -> Roles {
         Roles(self.0 | 1 << role as u8)
+    }
+
+    /// Whether one of the roles is in `other` too.
+    pub const fn meets(self, other: Roles) -> bool {
+        self.0 & other.0 != 0
     }
 }
 
@@ -519,45 +524,69 @@ pub struct Access {
     pub role: Role,
 }
 
-impl Access {
-    /// The access's bit in an [`Accesses`].
-    const fn bit(self) -> u16 {
-        1 << (self.base as u8 * 4 + self.role as u8)
-    }
-}
-
-/// A set of [`Access`]es (base type and role), one bit each: what a call admits, or what a
-/// list of value references holds ([`VariableTable::check`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Accesses(u16);
-
-impl Accesses {
-    pub const NONE: Accesses = Accesses(0);
-
-    /// Every access of base type `base` with one of the roles `roles`.
-    pub const fn of(base: BaseType, roles: Roles) -> Accesses {
-        Accesses((roles.0 as u16) << (base as u8 * 4))
-    }
-
-    /// Whether one of the accesses has a role of `roles`.
-    pub const fn any_role(self, roles: Roles) -> bool {
-        let by_role = self.0 | self.0 >> 4 | self.0 >> 8 | self.0 >> 12;
-        by_role & roles.0 as u16 != 0
-    }
-}
-
 /// Where a value reference points: its field and element (for its name), and its scalar's
-/// byte offset and type in the struct (for the access by value reference).
+/// byte offset and type in the struct.
 #[derive(Clone, Copy, Debug)]
 struct Locator {
     offset: u32,
     field: u16,
     element: u16,
-    /// `Access { base, role }.bit()`, for [`VariableTable::check`].
-    bit: u16,
     /// The storage type, which is the variable's base type ([`VariableTable::new`] checks).
     base: BaseType,
     role: Role,
+}
+
+/// A value reference as the getters and setters of one base type see it, in four bytes: the
+/// byte offset of its scalar in the struct and its role's bit ([`Roles`]), or 0 when it is
+/// not a variable of that base type (no role bit, so no call admits it). One load and a bit
+/// test check a value reference ([`VariableTable::check`]); the same load finds its value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Site(u32);
+
+impl Site {
+    const NONE: Site = Site(0);
+    /// Bits below the offset: the role bits.
+    const SHIFT: u32 = 4;
+
+    fn new(offset: u32, role: Role) -> Site {
+        assert!(
+            offset < 1 << (32 - Site::SHIFT),
+            "a struct of less than 256 MiB"
+        );
+        Site(offset << Site::SHIFT | Roles::NONE.with(role).0 as u32)
+    }
+
+    fn roles(self) -> Roles {
+        Roles((self.0 & ((1 << Site::SHIFT) - 1)) as u8)
+    }
+
+    fn offset(self) -> usize {
+        (self.0 >> Site::SHIFT) as usize
+    }
+}
+
+/// The [`Site`]s of every value reference, by value reference, for each storage type (Real,
+/// Integer, Boolean): a variable of another base type is [`Site::NONE`] among them.
+struct Sites([Vec<Site>; 3]);
+
+impl Sites {
+    /// The sites for base type `base` (none for String: no storage holds one).
+    #[inline(always)]
+    fn of(&self, base: BaseType) -> &[Site] {
+        match base {
+            BaseType::Real => &self.0[0],
+            BaseType::Integer => &self.0[1],
+            BaseType::Boolean => &self.0[2],
+            BaseType::String => &[],
+        }
+    }
+}
+
+/// The site of value reference `vr` in `sites`, if it is a variable of their base type.
+#[inline(always)]
+fn site(sites: &[Site], vr: u32) -> Option<Site> {
+    let site = *sites.get(usize::try_from(vr).ok()?)?;
+    (site != Site::NONE).then_some(site)
 }
 
 impl Locator {
@@ -582,19 +611,16 @@ const fn scalar_size(base: BaseType) -> usize {
 /// The scalar of value reference `vr` in the struct at `vars`, if it is a `T`.
 ///
 /// # Safety
-/// `vars` points to a live struct whose table `by_vr` is (its [`VariableTable::by_vr`]), and
-/// may be read for as long as the call.
+/// `vars` points to a live struct whose table's sites for `T::BASE` `sites` are (its
+/// [`VariableTable::sites`]), and may be read for as long as the call.
 #[inline(always)]
-unsafe fn read_at<T: Scalar>(vars: *const u8, by_vr: &[Locator], vr: u32) -> Option<T> {
-    let loc = by_vr.get(usize::try_from(vr).ok()?)?;
-    if loc.base != T::BASE {
-        return None;
-    }
-    // SAFETY: `loc` is the locator of a scalar of storage type `T::BASE`, whose Rust type is
-    // `T` (both sealed), at byte `loc.offset` of the struct (computed from its field's
+unsafe fn read_at<T: Scalar>(vars: *const u8, sites: &[Site], vr: u32) -> Option<T> {
+    let site = site(sites, vr)?;
+    // SAFETY: `site` is the site of a scalar of storage type `T::BASE`, whose Rust type is
+    // `T` (both sealed), at byte `site.offset()` of the struct (computed from its field's
     // `Place` in `VariableTable::new`), so the read is in bounds, aligned and of an
     // initialized `T`; `vars` points to that struct by the contract above.
-    Some(unsafe { vars.add(loc.offset as usize).cast::<T>().read() })
+    Some(unsafe { vars.add(site.offset()).cast::<T>().read() })
 }
 
 /// Writes `x` into the scalar of value reference `vr` in the struct at `vars`, if it is a `T`.
@@ -603,13 +629,10 @@ unsafe fn read_at<T: Scalar>(vars: *const u8, by_vr: &[Locator], vr: u32) -> Opt
 /// As for [`read_at`], and the struct may be written: nothing else refers to it during the
 /// call.
 #[inline(always)]
-unsafe fn write_at<T: Scalar>(vars: *mut u8, by_vr: &[Locator], vr: u32, x: T) -> Option<()> {
-    let loc = by_vr.get(usize::try_from(vr).ok()?)?;
-    if loc.base != T::BASE {
-        return None;
-    }
+unsafe fn write_at<T: Scalar>(vars: *mut u8, sites: &[Site], vr: u32, x: T) -> Option<()> {
+    let site = site(sites, vr)?;
     // SAFETY: as in `read_at`: a `T` inside the struct, which the caller lets us write.
-    unsafe { vars.add(loc.offset as usize).cast::<T>().write(x) };
+    unsafe { vars.add(site.offset()).cast::<T>().write(x) };
     Some(())
 }
 
@@ -626,6 +649,8 @@ pub struct ScalarVariable<'a> {
 pub struct VariableTable<S: 'static> {
     fields: &'static [Field<S>],
     by_vr: Vec<Locator>,
+    /// The same value references by base type, for the getters and setters.
+    sites: Sites,
     /// The Real inputs and outputs, by the locator of each scalar: checked at every step.
     real_inputs: Vec<Locator>,
     real_outputs: Vec<Locator>,
@@ -636,17 +661,17 @@ pub struct VariableTable<S: 'static> {
 #[derive(Clone, Copy)]
 pub struct Values<'a> {
     vars: *const u8,
-    by_vr: &'a [Locator],
+    sites: &'a Sites,
     _vars: PhantomData<&'a ()>,
 }
 
 impl Values<'_> {
     /// The value of `vr`, if it exists and is a `T`.
-    #[inline]
+    #[inline(always)]
     pub fn read<T: Scalar>(&self, vr: u32) -> Option<T> {
-        // SAFETY: `vars` and `by_vr` come from one `VariableTable::values` call: a struct and
+        // SAFETY: `vars` and `sites` come from one `VariableTable::values` call: a struct and
         // its table, the struct borrowed for as long as `self` lives.
-        unsafe { read_at(self.vars, self.by_vr, vr) }
+        unsafe { read_at(self.vars, self.sites.of(T::BASE), vr) }
     }
 }
 
@@ -666,23 +691,31 @@ impl<S: Default + 'static> VariableTable<S> {
             let size = scalar_size(place.storage);
             assert!(place.offset + place.elements * size <= size_of::<S>());
             let role = Role::of(field.meta);
-            let bit = Access {
-                base: place.storage,
-                role,
-            }
-            .bit();
             for element in 0..place.elements {
                 by_vr.push(Locator {
                     offset: u32::try_from(place.offset + element * size)
                         .expect("a struct of less than 4 GiB"),
                     field: u16::try_from(f).expect("fewer than 65536 fields"),
                     element: u16::try_from(element).expect("fewer than 65536 elements"),
-                    bit,
                     base: place.storage,
                     role,
                 });
             }
         }
+        let sites_of = |base: BaseType| {
+            by_vr
+                .iter()
+                .map(|loc| match loc.base == base {
+                    true => Site::new(loc.offset, loc.role),
+                    false => Site::NONE,
+                })
+                .collect()
+        };
+        let sites = Sites([
+            sites_of(BaseType::Real),
+            sites_of(BaseType::Integer),
+            sites_of(BaseType::Boolean),
+        ]);
         let reals = |c: Causality| {
             by_vr
                 .iter()
@@ -696,6 +729,7 @@ impl<S: Default + 'static> VariableTable<S> {
         VariableTable {
             fields,
             by_vr,
+            sites,
             real_inputs,
             real_outputs,
         }
@@ -707,8 +741,9 @@ impl<S: Default + 'static> VariableTable<S> {
 
     /// The first Real scalar of causality `causality` (Input or Output) in `vars` that is NaN
     /// or infinite: its field's name and its value. Checked at every step, so the common case
-    /// (all finite) is one pass of loads and adds: `x * 0` is 0 for a finite `x` and NaN
-    /// otherwise, so the sum is 0 exactly when every value is finite.
+    /// (all finite) is one pass of loads and integer ands of `is_finite` (an exponent test),
+    /// without a branch per value and without the chain of floating-point additions (four
+    /// cycles each) that a sum of `x * 0` would make.
     pub fn non_finite(&self, vars: &S, causality: Causality) -> Option<(&'static str, f64)> {
         let reals: &[Locator] = match causality {
             Causality::Input => &self.real_inputs,
@@ -720,8 +755,10 @@ impl<S: Default + 'static> VariableTable<S> {
         // inside `*vars`, in bounds and aligned (`VariableTable::new` built it from the field's
         // `Place`), and `vars` is borrowed for the call.
         let real = |loc: &Locator| unsafe { base.add(loc.offset as usize).cast::<f64>().read() };
-        let probe: f64 = reals.iter().map(|loc| real(loc) * 0.0).sum();
-        if probe == 0.0 {
+        if reals
+            .iter()
+            .fold(true, |all, loc| all & real(loc).is_finite())
+        {
             return None;
         }
         reals.iter().find_map(|loc| {
@@ -751,24 +788,25 @@ impl<S: Default + 'static> VariableTable<S> {
         Some(loc.access())
     }
 
-    /// Checks every value reference of `vr` against `admitted`: the accesses they have (to
-    /// tell whether an output or a parameter is among them), or the first one refused, with
-    /// its access (`None` when there is no such variable). A load and a bit test per value
-    /// reference.
-    #[inline]
-    pub fn check(&self, vr: &[u32], admitted: Accesses) -> Result<Accesses, (u32, Option<Access>)> {
-        let by_vr = self.by_vr.as_slice();
+    /// Checks that every value reference of `vr` is a variable of base type `base` with one
+    /// of the roles `admitted`: the roles they have (to tell whether an output or a parameter
+    /// is among them), or the first one refused ([`VariableTable::access`] tells why). A load
+    /// and a bit test per value reference.
+    #[inline(always)]
+    pub fn check(&self, base: BaseType, vr: &[u32], admitted: Roles) -> Result<Roles, u32> {
+        let sites = self.sites.of(base);
         let mut met = 0;
         for &r in vr {
-            let Some(loc) = usize::try_from(r).ok().and_then(|i| by_vr.get(i)) else {
-                return Err((r, None));
-            };
-            if admitted.0 & loc.bit == 0 {
-                return Err((r, Some(loc.access())));
+            let roles = usize::try_from(r)
+                .ok()
+                .and_then(|i| sites.get(i))
+                .map_or(Roles::NONE, |s| s.roles());
+            if !roles.meets(admitted) {
+                return Err(r);
             }
-            met |= loc.bit;
+            met |= roles.0;
         }
-        Ok(Accesses(met))
+        Ok(Roles(met))
     }
 
     /// The scalar name of value reference `vr`.
@@ -786,7 +824,7 @@ impl<S: Default + 'static> VariableTable<S> {
     #[inline]
     pub fn read<T: Scalar>(&self, vars: &S, vr: u32) -> Option<T> {
         // SAFETY: `vars` is a live `S`, borrowed for the call, and this is `S`'s table.
-        unsafe { read_at(std::ptr::from_ref(vars).cast(), &self.by_vr, vr) }
+        unsafe { read_at(std::ptr::from_ref(vars).cast(), self.sites.of(T::BASE), vr) }
     }
 
     /// Writes `x` into `vr` of `vars`, if it exists and is a `T`.
@@ -794,14 +832,21 @@ impl<S: Default + 'static> VariableTable<S> {
     pub fn write<T: Scalar>(&self, vars: &mut S, vr: u32, x: T) -> Option<()> {
         // SAFETY: `vars` is a live `S`, borrowed mutably for the call, and this is `S`'s
         // table.
-        unsafe { write_at(std::ptr::from_mut(vars).cast(), &self.by_vr, vr, x) }
+        unsafe {
+            write_at(
+                std::ptr::from_mut(vars).cast(),
+                self.sites.of(T::BASE),
+                vr,
+                x,
+            )
+        }
     }
 
     /// `vars` to be read by value reference without naming `S` ([`Values::read`]).
     pub fn values<'a>(&'a self, vars: &'a S) -> Values<'a> {
         Values {
             vars: std::ptr::from_ref(vars).cast(),
-            by_vr: &self.by_vr,
+            sites: &self.sites,
             _vars: PhantomData,
         }
     }
