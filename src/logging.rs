@@ -114,6 +114,7 @@ impl Logger {
     }
 
     /// Whether messages of `category` reach the importer (lets callers skip formatting).
+    #[inline]
     pub fn enabled(&self, category: Category) -> bool {
         self.sink.is_some()
             && (self.enabled[category as usize] || self.enabled[Category::All as usize])

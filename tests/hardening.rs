@@ -2133,11 +2133,13 @@ fn a_step_that_would_never_end_fails_with_a_message() {
         ("mu_static", Value::Real(0.45)),
     ];
     let cases: [Endless; 4] = [
+        // The speed, w_B0 + a t, is still finite at t = 1e300 s (about 1e303 rad/s); its
+        // angle, a t^2 / 2, is not.
         (
             &cone,
             &[("tau_B", Value::Real(100.0))],
             1e300,
-            "output w_B became",
+            "output phi_B became",
         ),
         (
             &cone,

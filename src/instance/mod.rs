@@ -18,7 +18,7 @@ use std::any::Any;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::integrator::StepReport;
+use crate::integrator::{ChatterGuard, StepReport};
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
 use crate::variables::{Causality, Num, Role, Roles, Scalar, Value, Values, VariableTable};
@@ -285,11 +285,20 @@ impl<M: Model> Instance<M> {
         self.fail(function, message)
     }
 
+    /// Logs `function: message` under `logAll`, formatting it only when that category is on
+    /// (the test inlined into every step, the message out of its way).
+    #[inline(always)]
     fn info(&self, function: Function, message: impl FnOnce() -> String) {
         if self.log.enabled(Category::All) {
-            let text = format!("{}: {}", function.name(), message());
-            self.log.log(Status::Ok, Category::All, &text);
+            self.log_info(function, &message());
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_info(&self, function: Function, message: &str) {
+        let text = format!("{}: {message}", function.name());
+        self.log.log(Status::Ok, Category::All, &text);
     }
 
     fn table(&self) -> &'static VariableTable<M::Vars> {
@@ -376,10 +385,18 @@ impl<M: Model> Instance<M> {
             .map_err(|r| self.refuse(function, r, false))?;
         let reads_outputs = met.meets(Roles::NONE.with(Role::Output));
         if self.state == State::InitializationMode && reads_outputs {
-            self.preview_outputs().map_err(|m| {
-                self.fail(function, &format!("outputs cannot be computed yet: {m}"))
-            })?;
+            self.preview_for(function)?;
         }
+        Ok(Status::Ok)
+    }
+
+    /// The outputs computed for getter `function` in initialization mode, or its failure
+    /// (out of the getters' way: it makes a model).
+    #[cold]
+    #[inline(never)]
+    fn preview_for(&mut self, function: Function) -> Outcome {
+        self.preview_outputs()
+            .map_err(|m| self.fail(function, &format!("outputs cannot be computed yet: {m}")))?;
         Ok(Status::Ok)
     }
 
@@ -452,36 +469,48 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Logs the mode changes of the last step (or of initialization) under `logEvents`.
     /// `Warning`, logged, when the chatter guard had to choose the mode in the last
     /// computation; `Ok` otherwise.
+    #[inline(always)]
     fn chatter_status(&self, f: Function) -> Status {
         match self.report.chatter {
-            Some(guard) => {
-                self.log.warning(&format!(
-                    "{}: at t = {}: {}; chose mode {} for the rest of the step",
-                    f.name(),
-                    Num(guard.t),
-                    guard.reason,
-                    guard.mode
-                ));
-                Status::Warning
-            }
+            Some(guard) => self.chatter_warning(f, guard),
             None => Status::Ok,
         }
     }
 
+    #[cold]
+    #[inline(never)]
+    fn chatter_warning(&self, f: Function, guard: ChatterGuard) -> Status {
+        self.log.warning(&format!(
+            "{}: at t = {}: {}; chose mode {} for the rest of the step",
+            f.name(),
+            Num(guard.t),
+            guard.reason,
+            guard.mode
+        ));
+        Status::Warning
+    }
+
+    /// Logs the mode changes of the last step (or of initialization) under `logEvents`.
+    #[inline(always)]
     fn log_events(&self) {
         if self.log.enabled(Category::Events) {
-            for e in self.report.events() {
-                let text = format!(
-                    "t = {}: {} -> {}",
-                    Num(e.t),
-                    e.transition.from,
-                    e.transition.to
-                );
-                self.log.log(Status::Ok, Category::Events, &text);
-            }
+            self.log_each_event();
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_each_event(&self) {
+        for e in self.report.events() {
+            let text = format!(
+                "t = {}: {} -> {}",
+                Num(e.t),
+                e.transition.from,
+                e.transition.to
+            );
+            self.log.log(Status::Ok, Category::Events, &text);
         }
     }
 
@@ -491,6 +520,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// A NaN or infinite input is rejected before the step; the message names it.
+    #[inline]
     fn check_inputs(&self) -> Result<(), String> {
         match self.non_finite(Causality::Input) {
             Some((name, v)) => Err(format!(
@@ -504,6 +534,7 @@ impl<M: Model> Instance<M> {
     /// A NaN or infinite output after initialization or a step: the inputs or parameters took
     /// the model beyond what floating point can represent (a torque near 1e308, an inertia
     /// near 0). The message names the first such output.
+    #[inline]
     fn check_outputs(&self) -> Result<(), String> {
         match self.non_finite(Causality::Output) {
             Some((name, v)) => Err(format!(

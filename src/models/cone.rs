@@ -455,7 +455,7 @@ impl Params {
         };
         positive("temperature_start", v.temperature_start)?;
         Ok(Params {
-            shafts: Shafts { j_base, j_follower },
+            shafts: Shafts::new(j_base, j_follower),
             r_eff: effective_radius(d_o, d_i, alpha),
             coefficients: Coefficients::new(model, v)?,
             w_tol: positive("w_tol", v.w_tol)?,

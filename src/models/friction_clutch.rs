@@ -118,6 +118,7 @@ pub fn settle<C: FrictionClutch<N>, const N: usize>(
 /// [`friction::indicators`] changes sign at most once within that span (`|w|` turns at zero but
 /// does not reach `w_tol` again), and it ends beyond the zero crossing by far more than the
 /// rounding of the slip, so that the crossing shows at its end.
+#[inline]
 pub fn motion(
     shafts: &Shafts,
     mode: ClutchMode,
@@ -147,6 +148,7 @@ pub fn motion(
 /// The state `t - t0` after `(t0, x0)` along `motion`, in the layout [`SHAFT_STATE`]: speeds,
 /// angles turned, energy dissipated, and the temperature (where the layout has one) rising at
 /// `heating` K/s.
+#[inline]
 pub fn follow<const N: usize>(
     motion: &Motion,
     (t0, x0): (f64, [f64; N]),

@@ -5,22 +5,41 @@
 //! `J_base w_base' = tau_base - tau` and `J_follower w_follower' = tau_follower + tau`, where
 //! `tau` is the clutch torque on the follower (`docs/design/interface.md`, sign conventions).
 
+///
+/// The reciprocals of the inertias and of their sum are kept with them: the accelerations and
+/// the required torque are taken at every evaluation of the right-hand side, the indicators
+/// and the outputs, and a division costs several times a multiplication (its latency lay on
+/// the path of a settled step).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shafts {
     pub j_base: f64,
     pub j_follower: f64,
+    inv_base: f64,
+    inv_follower: f64,
+    inv_total: f64,
 }
 
 impl Shafts {
+    /// The shafts of inertias `j_base` and `j_follower` (positive, checked by the models).
+    pub const fn new(j_base: f64, j_follower: f64) -> Shafts {
+        Shafts {
+            j_base,
+            j_follower,
+            inv_base: 1.0 / j_base,
+            inv_follower: 1.0 / j_follower,
+            inv_total: 1.0 / (j_base + j_follower),
+        }
+    }
+
     /// Clutch torque on the follower that keeps the slip acceleration zero:
     /// `tau_req = (J_f tau_b - J_b tau_f) / (J_b + J_f)` (docs/design/cone.md section 3).
     pub fn required_torque(&self, tau_base: f64, tau_follower: f64) -> f64 {
-        (self.j_follower * tau_base - self.j_base * tau_follower) / (self.j_base + self.j_follower)
+        (self.j_follower * tau_base - self.j_base * tau_follower) * self.inv_total
     }
 
     /// Common acceleration of the locked shafts: `(tau_b + tau_f) / (J_b + J_f)`.
     pub fn locked_acceleration(&self, tau_base: f64, tau_follower: f64) -> f64 {
-        (tau_base + tau_follower) / (self.j_base + self.j_follower)
+        (tau_base + tau_follower) * self.inv_total
     }
 
     /// Accelerations `(base, follower)` with the clutch torque `tau` on the follower, or, when
@@ -37,8 +56,8 @@ impl Shafts {
             (a, a)
         } else {
             (
-                (tau_base - tau) / self.j_base,
-                (tau_follower + tau) / self.j_follower,
+                (tau_base - tau) * self.inv_base,
+                (tau_follower + tau) * self.inv_follower,
             )
         }
     }
@@ -116,6 +135,7 @@ pub struct MotionAt {
 
 impl Motion {
     /// Slipping with the clutch torque `tau0 - c w` on the follower.
+    #[inline]
     pub fn slipping(
         shafts: &Shafts,
         tau_base: f64,
@@ -125,10 +145,9 @@ impl Motion {
         w_base: f64,
         w_follower: f64,
     ) -> Motion {
-        let (j_b, j_f) = (shafts.j_base, shafts.j_follower);
         let w = w_follower - w_base;
-        let (a_base, a_follower) = ((tau_base - tau0) / j_b, (tau_follower + tau0) / j_f);
-        let (v_base, v_follower) = (c / j_b, -c / j_f);
+        let (a_base, a_follower) = shafts.accelerations(false, tau_base, tau_follower, tau0);
+        let (v_base, v_follower) = (c * shafts.inv_base, -c * shafts.inv_follower);
         Motion {
             w_base,
             w_follower,
@@ -145,6 +164,7 @@ impl Motion {
     }
 
     /// Locked: both shafts at the common acceleration, nothing dissipated.
+    #[inline]
     pub fn locked(
         shafts: &Shafts,
         tau_base: f64,
@@ -169,7 +189,11 @@ impl Motion {
     }
 
     /// The state `dt` after the start.
+    #[inline]
     pub fn at(&self, dt: f64) -> MotionAt {
+        if self.c == 0.0 {
+            return self.at_without_drag(dt);
+        }
         let (w1, w2, w_sq) = if self.k * dt > 1.0 {
             self.integrals_about_the_limit(dt)
         } else {
@@ -185,6 +209,22 @@ impl Motion {
                 + 0.5 * self.a_follower * dt2
                 + self.v_follower * w2,
             loss,
+        }
+    }
+
+    /// [`Motion::at`] without viscous drag (`c = 0`: locked, or slipping against a constant
+    /// friction torque): constant accelerations, the same sums as the general form gives with
+    /// `phi_2 = 1/2`, the viscous terms being zero (it rounds alike), in a fifth of its work.
+    #[inline]
+    fn at_without_drag(&self, dt: f64) -> MotionAt {
+        let dt2 = dt * dt;
+        let w1 = self.w * dt + self.w_dot * dt2 * 0.5;
+        MotionAt {
+            w_base: self.w_base + self.a_base * dt,
+            w_follower: self.w_follower + self.a_follower * dt,
+            dphi_base: self.w_base * dt + 0.5 * self.a_base * dt2,
+            dphi_follower: self.w_follower * dt + 0.5 * self.a_follower * dt2,
+            loss: -self.tau0 * w1,
         }
     }
 
@@ -274,10 +314,7 @@ fn phi23(z: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    const S: Shafts = Shafts {
-        j_base: 0.05,
-        j_follower: 0.2,
-    };
+    const S: Shafts = Shafts::new(0.05, 0.2);
 
     #[test]
     fn required_torque_gives_equal_accelerations() {

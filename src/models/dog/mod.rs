@@ -268,10 +268,10 @@ static DESCRIPTION: std::sync::LazyLock<Description<DogVariables>> =
 
 /// The two shafts of `v`, checked.
 fn shafts(v: &DogVariables) -> Result<Shafts, String> {
-    Ok(Shafts {
-        j_base: positive("J_R", v.J_R)?,
-        j_follower: positive("J_H", v.J_H)?,
-    })
+    Ok(Shafts::new(
+        positive("J_R", v.J_R)?,
+        positive("J_H", v.J_H)?,
+    ))
 }
 
 /// Initial speeds, checked: finite, and equal for a start with the shafts locked.
