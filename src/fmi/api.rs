@@ -23,7 +23,7 @@ use std::ptr;
 
 use fmi_sys::fmi2::*;
 
-use super::ffi::{self, c_str, required, slice, slice_mut, with_instance};
+use super::ffi::{self, c_str, required, slice, slice_mut, with_checking_instance, with_instance};
 use super::logger;
 use crate::instance::lifecycle::Function;
 use crate::instance::{Component, Outcome};
@@ -326,8 +326,8 @@ unsafe fn get_values<T: Scalar, C>(
         }
         Ok(Status::Ok)
     };
-    // SAFETY: the caller's contract.
-    unsafe { with_instance(c, f, body) }
+    // SAFETY: the caller's contract; `readable` checks the call.
+    unsafe { with_checking_instance(c, f, body) }
 }
 
 /// `value[i] = read(vr[i])` for every `i < n`, through the raw pointers, in an order in
@@ -398,9 +398,9 @@ unsafe fn set_values<T>(
     value: *const T,
     set: impl FnOnce(&mut dyn Component, &[u32], &[T]) -> Outcome,
 ) -> fmi2Status {
-    // SAFETY: the caller's contract.
+    // SAFETY: the caller's contract; the typed setters check the call.
     unsafe {
-        with_instance(c, f, move |comp| {
+        with_checking_instance(c, f, move |comp| {
             let vr = arg!(comp, f, slice(vr, nvr, "vr"));
             let values = arg!(comp, f, slice(value, nvr, "value"));
             set(comp, vr, values)
@@ -990,7 +990,8 @@ pub unsafe extern "C" fn fmi2DoStep(
     let _ = noSetFMUStatePriorToCurrentPoint;
     // SAFETY: the caller's contract.
     unsafe {
-        with_instance(c, Function::DoStep, |comp| {
+        // `do_step` checks the call.
+        with_checking_instance(c, Function::DoStep, |comp| {
             comp.do_step(currentCommunicationPoint, communicationStepSize)
         })
     }

@@ -139,13 +139,48 @@ pub unsafe fn with_instance(
     body: impl FnOnce(&mut dyn Component) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: the caller's contract.
+    unsafe {
+        guarded(c, function, |comp| {
+            comp.enter(function)?;
+            body(comp)
+        })
+    }
+}
+
+/// [`with_instance`] for the functions of a master's loop (the numeric getters and setters,
+/// `fmi2DoStep`), whose instance method checks first of all that the call is allowed
+/// ([`Component::readable`], [`Component::set_reals`], [`Component::do_step`], ..., through the
+/// same table): one call into the instance instead of two, some 2 ns of each call's 10. The
+/// conversions of the C arguments in `body` come before that check, so a call that is both
+/// illegal now and given a NULL array is refused for the array.
+///
+/// # Safety
+/// As for [`handle`]; `body` calls exactly one such method.
+#[inline(always)]
+pub unsafe fn with_checking_instance(
+    c: fmi2Component,
+    function: Function,
+    body: impl FnOnce(&mut dyn Component) -> Outcome,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe { guarded(c, function, body) }
+}
+
+/// The handle check and panic guard of [`with_instance`] around `body`.
+///
+/// # Safety
+/// As for [`handle`].
+#[inline(always)]
+unsafe fn guarded(
+    c: fmi2Component,
+    function: Function,
+    body: impl FnOnce(&mut dyn Component) -> Outcome,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
     let Some(h) = (unsafe { handle(c) }) else {
         return Status::Error.to_fmi();
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        h.component.enter(function)?;
-        body(h.component.as_mut())
-    }));
+    let result = catch_unwind(AssertUnwindSafe(|| body(h.component.as_mut())));
     match result {
         Ok(Ok(status) | Err(status)) => status.to_fmi(),
         Err(panic) => {

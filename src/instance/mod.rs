@@ -211,6 +211,9 @@ pub trait Component {
     /// initialization mode, the outputs computed if `vr` names one), then the variables to
     /// read each value from, by value reference and type ([`Values::read`]): a few loads per
     /// value, no call per value.
+    ///
+    /// This and the typed setters and [`Component::do_step`] check first that the call is
+    /// allowed now ([`Component::enter`]): the C boundary calls them without its own check.
     fn readable(&mut self, function: Function, vr: &[u32]) -> Result<Values<'_>, Status>;
     /// `fmi2Set*`: checks every value reference (exists, base type, settable now), then sets
     /// the values; a tunable parameter change is validated first and rejected as a whole.
@@ -452,6 +455,7 @@ impl<M: Model> Instance<M> {
         value: &[C],
         convert: impl Fn(C) -> T,
     ) -> Outcome {
+        self.enter(function)?;
         let table = self.table();
         self.set_with(function, vr, |vars, i, r| {
             table.write(vars, r, convert(value[i]))
@@ -557,6 +561,7 @@ impl<M: Model> Component for Instance<M> {
         self.state = State::Fatal;
     }
 
+    #[inline]
     fn enter(&mut self, function: Function) -> Result<(), Status> {
         if function.allowed_in().contains(self.state) {
             return Ok(());
@@ -670,6 +675,7 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn readable(&mut self, function: Function, vr: &[u32]) -> Result<Values<'_>, Status> {
+        self.enter(function)?;
         self.check_get(function, vr)?;
         Ok(self.table().values(&self.vars))
     }
@@ -693,6 +699,7 @@ impl<M: Model> Component for Instance<M> {
 
     fn do_step(&mut self, t: f64, h: f64) -> Outcome {
         let f = Function::DoStep;
+        self.enter(f)?;
         let now = self.last_successful_time;
         if !t.is_finite() || !same_time(t, now) {
             return Err(self.fail(
