@@ -95,6 +95,9 @@ pub struct Dopri5<const N: usize> {
     h: f64,
     /// Previous error (PI controller memory), in `[ERR_MIN, 1]` once a step was accepted.
     err_old: f64,
+    /// `BETA ln(err_old)`, kept with it: the controller's factor is then one `log` and one
+    /// `exp` per accepted step instead of two of each.
+    beta_ln_err_old: f64,
     /// Derivative at the current point, valid when `fsal` is true.
     k1: [f64; N],
     fsal: bool,
@@ -126,6 +129,8 @@ const MAX_COUNT: u64 = 1 << 62;
 
 /// The smallest error the PI controller remembers (a step with a smaller error counts as this).
 const ERR_MIN: f64 = 1e-4;
+/// `ln(ERR_MIN)` (checked by a test).
+const LN_ERR_MIN: f64 = -9.210_340_371_976_182;
 
 /// An accepted step.
 pub struct Accepted<const N: usize> {
@@ -141,6 +146,7 @@ impl<const N: usize> Dopri5<N> {
             in_norm,
             h: 0.0,
             err_old: ERR_MIN,
+            beta_ln_err_old: BETA * LN_ERR_MIN,
             k1: [0.0; N],
             fsal: false,
             dense: Dense {
@@ -210,6 +216,7 @@ impl<const N: usize> Dopri5<N> {
             }
         }
         (self.h, self.err_old, self.k1, self.fsal) = (h, err_old, k1, fsal);
+        self.beta_ln_err_old = BETA * libm::log(err_old);
         (self.accepted, self.rejected) = (accepted, rejected);
         Ok(())
     }
@@ -299,7 +306,10 @@ impl<const N: usize> Dopri5<N> {
             }
             let (x_new, k7, err, stages) = self.attempt(sys, t, x, h_try);
             if err <= 1.0 {
-                let fac = (power(err, EXPO) / power(self.err_old, BETA) / SAFETY)
+                // err^EXPO / err_old^BETA: a step with no error (err = 0, ln = -inf) gives the
+                // smallest factor, as the quotient of the powers did.
+                let ln_err = libm::log(err);
+                let fac = (libm::exp(EXPO * ln_err - self.beta_ln_err_old) / SAFETY)
                     .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 // Right after a rejection the step may not grow (Hairer's DOPRI5).
                 let h_next = if rejected {
@@ -310,6 +320,8 @@ impl<const N: usize> Dopri5<N> {
                 // A step shortened to land on t_end says nothing against the longer one.
                 self.h = if last { h_next.max(h) } else { h_next };
                 self.err_old = err.max(ERR_MIN);
+                // ln(max(err, ERR_MIN)), the logarithm being monotone.
+                self.beta_ln_err_old = BETA * ln_err.max(LN_ERR_MIN);
                 self.dense = dense_from(t, h_try, x, &x_new, &self.k1, &k7, &stages);
                 self.k1 = k7;
                 self.accepted += 1;
@@ -412,6 +424,13 @@ fn dense_from<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_smallest_remembered_error_has_the_logarithm_kept() {
+        assert_eq!(LN_ERR_MIN, libm::log(ERR_MIN));
+        let s = Dopri5::new(1e-6, [1e-9; 2], [true; 2]);
+        assert_eq!(s.beta_ln_err_old, BETA * LN_ERR_MIN);
+    }
 
     /// x'' = -x: x = cos t, v = -sin t.
     struct Oscillator;
