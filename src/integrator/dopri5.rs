@@ -392,8 +392,9 @@ impl<const N: usize> Dopri5<N> {
 
 /// `x^y` for `x >= 0` as `exp(y ln x)`, for the step-size controller: the same bits on every
 /// platform (libm, see `.clippy.toml`) at close to the cost of glibc's `pow` (22 ns against
-/// 18.5 ns, and 49 ns for `libm::pow`, measured in a loop on the development machine; three
-/// calls per attempted step). A heuristic's factor does not need `pow`'s last bit.
+/// 18.5 ns, and 49 ns for `libm::pow`, measured in a loop on the development machine): for
+/// the first step and a rejected one; an accepted step takes its `log` and `exp` directly, the
+/// old error's `log` kept. A heuristic's factor does not need `pow`'s last bit.
 fn power(x: f64, y: f64) -> f64 {
     libm::exp(y * libm::log(x))
 }
