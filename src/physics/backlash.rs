@@ -148,40 +148,27 @@ impl Backlash {
 
     /// Event indicators of `regime`, non-negative while it holds; returns how many.
     pub fn indicators(&self, regime: Regime, s: Relative, out: &mut [f64]) -> usize {
-        // Written in place, each arm its own length: a copy of a slice whose length depends on
-        // the arm was a `memcpy` call at every evaluation (some 10 % of a backlash step).
-        let mut put = |values: &[f64; 3], n: usize| {
-            out[..n].copy_from_slice(&values[..n]);
-            n
-        };
-        match regime {
-            Regime::FreePlay => put(&[self.b - s.theta, s.theta + self.b, 0.0], 2),
+        let values: &[f64] = match regime {
+            Regime::FreePlay => &[self.b - s.theta, s.theta + self.b],
             Regime::SpringDamper { side } => {
                 let (sigma, eps) = (side.sign(), self.eps(side, s.theta));
-                put(
-                    &[
-                        sigma * eps,
-                        sigma * (self.k * eps + self.c * s.w),
-                        sigma * (self.k * eps - self.c * s.w),
-                    ],
-                    3,
-                )
+                &[
+                    sigma * eps,
+                    sigma * (self.k * eps + self.c * s.w),
+                    sigma * (self.k * eps - self.c * s.w),
+                ]
             }
             Regime::Limited { side } => {
                 let (sigma, eps) = (side.sign(), self.eps(side, s.theta));
-                put(
-                    &[sigma * eps, sigma * (self.c * s.w - self.k * eps), 0.0],
-                    2,
-                )
+                &[sigma * eps, sigma * (self.c * s.w - self.k * eps)]
             }
             Regime::Separated { side } => {
                 let (sigma, eps) = (side.sign(), self.eps(side, s.theta));
-                put(
-                    &[sigma * eps, -sigma * (self.k * eps + self.c * s.w), 0.0],
-                    2,
-                )
+                &[sigma * eps, -sigma * (self.k * eps + self.c * s.w)]
             }
-        }
+        };
+        out[..values.len()].copy_from_slice(values);
+        values.len()
     }
 
     /// The exact motion from `s0` in `regime` under the relative acceleration `a`.
