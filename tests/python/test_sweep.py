@@ -356,9 +356,11 @@ def test_unreachable_scheduler_is_one_message(monkeypatch):
         raise OSError(f"Timed out trying to connect to {scheduler} after {timeout} s")
 
     monkeypatch.setattr(cluster, "Client", unreachable)
-    with pytest.raises(SweepError, match=f"cannot reach the Dask scheduler at {address} within 1 s"):
-        connect(address, workers=None, timeout=1)
-    assert seen == {"scheduler": address, "timeout": 1}
+    # The timeout is only handed to the stand-in and named in the message: nothing waits on it
+    # (300 s, the fixture's patience, rather than a figure a busy machine could miss).
+    with pytest.raises(SweepError, match=f"cannot reach the Dask scheduler at {address} within 300 s"):
+        connect(address, workers=None, timeout=300)
+    assert seen == {"scheduler": address, "timeout": 300}
 
 
 def test_cli_error_is_one_message_and_exit_status_2():
