@@ -20,7 +20,7 @@ use std::ptr;
 
 use clutch_fmu::fmi::api::*;
 use clutch_fmu::models::MODELS;
-use clutch_fmu::variables::{BaseType, Causality, Value};
+use clutch_fmu::variables::{BaseType, Causality, Value, value_references_of};
 use fmi_sys::fmi2::*;
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
@@ -39,13 +39,7 @@ fn main() {
         .find(|m| m.identifier() == id)
         .unwrap_or_else(|| panic!("no model {id}"));
     let variables = m.variables();
-    let of = |causality: Causality, base: BaseType| -> Vec<u32> {
-        variables
-            .iter()
-            .filter(|v| v.meta.causality == causality && v.meta.kind.base_type() == base)
-            .map(|v| v.value_reference)
-            .collect()
-    };
+    let of = |causality, base| value_references_of(&variables, causality, base);
     let inputs = of(Causality::Input, BaseType::Real);
     let start: Vec<f64> = inputs
         .iter()

@@ -15,7 +15,7 @@ use clutch_fmu::instance::Model;
 use clutch_fmu::models::MODELS;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::variables::units::RAD_S_PER_RPM;
-use clutch_fmu::variables::{BaseType, Causality};
+use clutch_fmu::variables::{BaseType, Causality, value_references_of};
 use common::*;
 use fmi_sys::fmi2::*;
 
@@ -90,15 +90,7 @@ fn every_registered_guid_instantiates_its_model() {
         let guid = CString::new(m.guid()).unwrap();
         let fmu = Fmu::with_guid(&name, &guid);
         let variables = m.variables();
-        let outputs = |base: BaseType| -> Vec<u32> {
-            variables
-                .iter()
-                .filter(|v| {
-                    v.meta.causality == Causality::Output && v.meta.kind.base_type() == base
-                })
-                .map(|v| v.value_reference)
-                .collect()
-        };
+        let outputs = |base| value_references_of(&variables, Causality::Output, base);
         let (reals, ints, bools) = (
             outputs(BaseType::Real),
             outputs(BaseType::Integer),

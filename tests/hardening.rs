@@ -25,7 +25,9 @@ use std::ffi::{CStr, CString, c_void};
 use std::ptr;
 
 use clutch_fmu::models::{MODELS, Registered};
-use clutch_fmu::variables::{BaseType, Causality, ScalarVariable, Value, Variability};
+use clutch_fmu::variables::{
+    BaseType, Causality, ScalarVariable, Value, Variability, value_references_of,
+};
 use common::*;
 use fmi_sys::fmi2::*;
 
@@ -116,11 +118,7 @@ impl ModelInfo {
 
     /// Value references of every output of base type `base`.
     fn outputs(&self, base: BaseType) -> Vec<u32> {
-        self.scalars
-            .iter()
-            .filter(|s| s.meta.causality == Causality::Output && s.meta.kind.base_type() == base)
-            .map(|s| s.value_reference)
-            .collect()
+        value_references_of(&self.scalars, Causality::Output, base)
     }
 
     /// The Real parameters, in value-reference order.

@@ -16,7 +16,7 @@ use clutch_fmu::logging::Logger;
 use clutch_fmu::models::cone::Cone;
 use clutch_fmu::models::dog::Dog;
 use clutch_fmu::models::{MODELS, Registered};
-use clutch_fmu::variables::{BaseType, Causality, Value};
+use clutch_fmu::variables::{BaseType, Causality, Value, value_references_of};
 use fmi_sys::fmi2::logger::callback_logger_handler;
 use fmi_sys::fmi2::*;
 
@@ -263,13 +263,7 @@ fn master_loop(m: &dyn Registered, ints: &[(&str, i32)], steps: usize) -> (usize
         v.unwrap_or_else(|| panic!("{}: no variable {name}", m.identifier()))
             .value_reference
     };
-    let of = |causality: Causality, base: BaseType| -> Vec<u32> {
-        variables
-            .iter()
-            .filter(|v| v.meta.causality == causality && v.meta.kind.base_type() == base)
-            .map(|v| v.value_reference)
-            .collect()
-    };
+    let of = |causality, base| value_references_of(&variables, causality, base);
     let inputs = of(Causality::Input, BaseType::Real);
     let starts: Vec<f64> = inputs
         .iter()

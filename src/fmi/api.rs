@@ -2,7 +2,9 @@
 //! Model Exchange included: some importers resolve all symbols at load time.
 //!
 //! Each function only converts its C arguments and calls the instance inside the panic guard
-//! of `ffi::with_instance`; the rules live in [`crate::instance`]. Signatures use the
+//! of `ffi::with_instance` (`ffi::with_checking_instance` for the numeric getters and setters
+//! and `fmi2DoStep`, whose instance method checks the call sequence itself); the rules live in
+//! [`crate::instance`]. Signatures use the
 //! bindgen types of the official headers (`fmi-sys`), and `tests/signatures.rs` checks each
 //! against its `fmi2XxxTYPE` typedef.
 //!
@@ -469,7 +471,8 @@ pub unsafe extern "C" fn fmi2GetString(
     unsafe {
         with_instance(c, f, |comp| {
             let vr = arg!(comp, f, slice(vr, nvr, "vr"));
-            arg!(comp, f, slice_mut(value, nvr, "value"));
+            // No `&mut` slice: `value` may overlap `vr` (see the module documentation).
+            arg!(comp, f, ffi::array_mut(value, nvr, "value"));
             comp.get(f, vr, &mut |_, _| unreachable!("no String variables"))
         })
     }

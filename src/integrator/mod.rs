@@ -195,9 +195,11 @@ pub fn decide_mode<S: Hybrid<N>, const N: usize>(
 }
 
 /// Integrates `sys` from `(t, x)` to `t_end`: an event iteration first (inputs may have
-/// changed at the communication point), then steps with event location. On return `t` is
-/// exactly `t_end`. No heap allocation. The caller restarts `solver` when it changed the
-/// right-hand side between calls (new inputs or parameters); a mode change here restarts it.
+/// changed at the communication point) unless the mode is settled (below), then pieces of
+/// closed-form motion or steps, with event location. On return `t` is exactly `t_end`. No heap
+/// allocation. The caller restarts `solver` and clears `settled` when it changed the
+/// right-hand side between calls (new inputs or parameters: [`Simulation::restart`]); a mode
+/// change here restarts it.
 ///
 /// `settled` carries the mode's indicators from one call to the next: a step that ends with
 /// events detected and every indicator strictly positive leaves them there, and the next call,

@@ -17,7 +17,7 @@ use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
-use crate::physics::table::{Axis, Extrapolation, Interpolation, Table1, Table2};
+use crate::physics::table::{Axis, Extrapolation, Table1, Table2};
 use crate::physics::thermal::ThermalMass;
 use crate::variables::units::*;
 use crate::variables::{Meta, Num};
@@ -808,14 +808,11 @@ impl Hybrid<NX> for Clutch {
     fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
         let locked = self.mode.clutch == ClutchMode::Locked;
         let fixed = matches!(self.p.coefficients, Coefficients::Fixed { .. });
-        // Locked and heated, the static limit follows the temperature table: a Linear one is
-        // monotone in time within its interval, a Smooth (makima) piece need not be, and its
-        // indicators could turn within one piece.
+        // Locked and heated, the static limit follows the temperature table, whose argument
+        // rises linearly in time.
         let static_limit_monotone = match &self.p.coefficients {
             Coefficients::Temperature { mu_s, .. }
-            | Coefficients::TemperatureVelocity { mu_s, .. } => {
-                mu_s.interpolation() == Interpolation::Linear
-            }
+            | Coefficients::TemperatureVelocity { mu_s, .. } => mu_s.monotone_in_each_region(),
             _ => true,
         };
         if self.p.linkage.is_some() || !((locked && static_limit_monotone) || fixed) {

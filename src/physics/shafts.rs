@@ -5,6 +5,7 @@
 //! `J_base w_base' = tau_base - tau` and `J_follower w_follower' = tau_follower + tau`, where
 //! `tau` is the clutch torque on the follower (`docs/design/interface.md`, sign conventions).
 
+/// The two shafts' inertias.
 ///
 /// The reciprocals of the inertias and of their sum are kept with them: the accelerations and
 /// the required torque are taken at every evaluation of the right-hand side, the indicators
@@ -200,7 +201,7 @@ impl Motion {
             self.integrals_from_the_start(dt)
         };
         let dt2 = dt * dt;
-        let loss = -self.tau0 * w1 + if self.c == 0.0 { 0.0 } else { self.c * w_sq };
+        let loss = -self.tau0 * w1 + self.c * w_sq;
         MotionAt {
             w_base: self.w_base + self.a_base * dt + self.v_base * w1,
             w_follower: self.w_follower + self.a_follower * dt + self.v_follower * w1,
@@ -240,9 +241,8 @@ impl Motion {
         let dt2 = dt * dt;
         let w1 = w0 * dt + w0_dot * dt2 * p2;
         let w2 = 0.5 * w0 * dt2 + w0_dot * dt2 * dt * p3;
-        let w_sq = if self.c == 0.0 {
-            0.0
-        } else {
+        // Only with drag (`at` takes the case without it on its own).
+        let w_sq = {
             let (_, q3) = phi23(2.0 * z);
             w0 * w0 * dt
                 + 2.0 * w0 * w0_dot * dt2 * p2

@@ -448,10 +448,11 @@ impl Table1 {
         self.extrapolation
     }
 
-    /// The interpolation method: a Linear table is linear, so monotone, in its argument within
-    /// each region.
-    pub fn interpolation(&self) -> Interpolation {
-        self.interpolation
+    /// Whether the table is monotone in its argument within each region: a Linear table is
+    /// linear there; a Smooth (makima) piece may turn. A quantity that follows the table along
+    /// a motion monotone in the argument then changes sign at most once per region.
+    pub fn monotone_in_each_region(&self) -> bool {
+        self.interpolation == Interpolation::Linear
     }
 
     /// Value of the piece belonging to region `seg` (from [`Axis::segment`]) at `arg`.

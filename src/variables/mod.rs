@@ -539,7 +539,8 @@ struct Locator {
 /// A value reference as the getters and setters of one base type see it, in four bytes: the
 /// byte offset of its scalar in the struct and its role's bit ([`Roles`]), or 0 when it is
 /// not a variable of that base type (no role bit, so no call admits it). One load and a bit
-/// test check a value reference ([`VariableTable::check`]); the same load finds its value.
+/// test check a value reference ([`VariableTable::check`]), another load of it and one of
+/// the value read it ([`Values::read`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Site(u32);
 
@@ -643,6 +644,21 @@ pub struct ScalarVariable<'a> {
     pub description: &'a str,
     pub meta: Meta,
     pub start: Value,
+}
+
+/// The value references of the variables of `causality` and base type `base` among
+/// `variables`, in their order: what a master sets or gets at every step (for tests, tools and
+/// benches).
+pub fn value_references_of(
+    variables: &[ScalarVariable],
+    causality: Causality,
+    base: BaseType,
+) -> Vec<u32> {
+    variables
+        .iter()
+        .filter(|v| v.meta.causality == causality && v.meta.kind.base_type() == base)
+        .map(|v| v.value_reference)
+        .collect()
 }
 
 /// The index over a model's fields: value reference to storage, and the scalar variables.
@@ -797,10 +813,7 @@ impl<S: Default + 'static> VariableTable<S> {
         let sites = self.sites.of(base);
         let mut met = 0;
         for &r in vr {
-            let roles = usize::try_from(r)
-                .ok()
-                .and_then(|i| sites.get(i))
-                .map_or(Roles::NONE, |s| s.roles());
+            let roles = site(sites, r).map_or(Roles::NONE, Site::roles);
             if !roles.meets(admitted) {
                 return Err(r);
             }

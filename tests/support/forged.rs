@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 
 use clutch_fmu::fmi::api;
 use clutch_fmu::models::{MODELS, Registered};
-use clutch_fmu::variables::{BaseType, Causality};
+use clutch_fmu::variables::{BaseType, Causality, value_references_of};
 use fmi_sys::fmi2::logger::callback_logger_handler;
 use fmi_sys::fmi2::*;
 
@@ -39,15 +39,7 @@ pub struct Info {
 impl Info {
     fn of(model: &dyn Registered) -> Info {
         let variables = model.variables();
-        let outputs = |base: BaseType| {
-            variables
-                .iter()
-                .filter(|s| {
-                    s.meta.causality == Causality::Output && s.meta.kind.base_type() == base
-                })
-                .map(|s| s.value_reference)
-                .collect()
-        };
+        let outputs = |base| value_references_of(&variables, Causality::Output, base);
         Info {
             identifier: model.identifier(),
             guid: model.guid().to_owned(),

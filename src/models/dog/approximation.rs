@@ -21,7 +21,7 @@ use crate::integrator::{
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
-use crate::physics::table::{Axis, Interpolation, Table1};
+use crate::physics::table::{Axis, Table1};
 use crate::physics::thermal::ThermalMass;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
@@ -513,10 +513,9 @@ impl Hybrid<NX> for Clutch {
     fn exact(&self, t0: f64, x0: [f64; NX]) -> Option<Exact<impl Fn(f64) -> [f64; NX]>> {
         let locked = self.mode.clutch == ClutchMode::Locked;
         let constant = matches!(self.p.max_torque, MaxTorque::Constant(_));
-        // Locked and heated, the limit follows T_max_vector: monotone in time within an
-        // interval only for a Linear table (a makima piece may turn).
+        // Locked and heated, the limit follows T_max_vector, linearly in time.
         let limit_monotone = match &self.p.max_torque {
-            MaxTorque::Thermal { table, .. } => table.interpolation() == Interpolation::Linear,
+            MaxTorque::Thermal { table, .. } => table.monotone_in_each_region(),
             MaxTorque::Constant(_) => true,
         };
         if self.p.port.is_some() || !((locked && limit_monotone) || constant) {
