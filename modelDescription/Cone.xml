@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Cone" guid="{728b4624-397a-5934-8a4c-279997f0992e}" description="Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Cone" guid="{498573b6-2f05-5c15-8b7b-539575abd829}" description="Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="12">
+  <ModelExchange modelIdentifier="Cone" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="Cone" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -52,6 +53,12 @@
     <Unit name="N.s/m">
       <BaseUnit kg="1" s="-1"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="K/s">
+      <BaseUnit s="-1" K="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Torque">
@@ -98,6 +105,12 @@
     </SimpleType>
     <SimpleType name="TranslationalDampingConstant">
       <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
+    </SimpleType>
+    <SimpleType name="AngularAcceleration">
+      <Real quantity="AngularAcceleration" unit="rad/s2"/>
+    </SimpleType>
+    <SimpleType name="TemperatureRate">
+      <Real quantity="TemperatureRate" unit="K/s"/>
     </SimpleType>
     <SimpleType name="ShiftLinkageModel" description="How the shift linkage applies the engagement">
       <Enumeration>
@@ -744,26 +757,52 @@
     <ScalarVariable name="linkage_travel_direction" valueReference="198" description="Which linkage displacement engages the clutch (ConservingPort)" causality="parameter" variability="fixed">
       <Enumeration declaredType="LinkageTravelDirection" start="1"/>
     </ScalarVariable>
+    <ScalarVariable name="der(phi_B)" valueReference="199" description="Time derivative of phi_B, the state derivative of Model Exchange (equals w_B)" causality="local" variability="continuous">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" derivative="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(phi_F)" valueReference="200" description="Time derivative of phi_F (equals w_F)" causality="local" variability="continuous">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" derivative="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(w_B)" valueReference="201" description="Angular acceleration of the drive shaft B" causality="local" variability="continuous">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(w_F)" valueReference="202" description="Angular acceleration of the driven shaft F" causality="local" variability="continuous">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(E_loss)" valueReference="203" description="Time derivative of E_loss: the dissipated power of the current mode" causality="local" variability="continuous">
+      <Real declaredType="Power" unit="W" derivative="19"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(T)" valueReference="204" description="Time derivative of the clutch temperature T (0 in non-thermal models)" causality="local" variability="continuous">
+      <Real declaredType="TemperatureRate" unit="K/s" derivative="20"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
+      <Unknown index="6" dependencies="6"/>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="10" dependencies="6 7"/>
+      <Unknown index="11" dependencies="1 2 3 6 7 20"/>
+      <Unknown index="12" dependencies="3 6 7 20"/>
+      <Unknown index="13" dependencies="3 6 7 20"/>
+      <Unknown index="14" dependencies="3"/>
+      <Unknown index="15" dependencies="1 2 3 6 7 20"/>
+      <Unknown index="16" dependencies="1 2 3 6 7 20"/>
+      <Unknown index="17" dependencies="3 6 7 20"/>
+      <Unknown index="18" dependencies="3 6 7 20"/>
+      <Unknown index="19" dependencies="19"/>
+      <Unknown index="20" dependencies="20"/>
       <Unknown index="21" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="200" dependencies="6"/>
+      <Unknown index="201" dependencies="7"/>
+      <Unknown index="202" dependencies="1 2 3 6 7 20"/>
+      <Unknown index="203" dependencies="1 2 3 6 7 20"/>
+      <Unknown index="204" dependencies="3 6 7 20"/>
+      <Unknown index="205" dependencies="3 5 6 7 20"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="6"/>
       <Unknown index="7"/>
@@ -781,6 +820,12 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="200"/>
+      <Unknown index="201"/>
+      <Unknown index="202"/>
+      <Unknown index="203"/>
+      <Unknown index="204"/>
+      <Unknown index="205"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

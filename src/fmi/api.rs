@@ -27,7 +27,7 @@ use fmi_sys::fmi2::*;
 
 use super::ffi::{self, c_str, required, slice, slice_mut, with_checking_instance, with_instance};
 use super::logger;
-use crate::instance::lifecycle::Function;
+use crate::instance::lifecycle::{Function, Interface};
 use crate::instance::{Component, Outcome};
 use crate::logging::Logger;
 use crate::logging::{Category, Status};
@@ -42,8 +42,6 @@ macro_rules! arg {
         }
     };
 }
-
-const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
 fn flag(b: fmi2Boolean) -> bool {
     b != 0
@@ -181,13 +179,18 @@ unsafe fn instantiate(
         Ok(Some("")) => return fail("instanceName is empty; it must be a non-empty string".into()),
         Ok(Some(_)) => {}
     }
-    if fmu_type != fmi2Type_fmi2CoSimulation {
-        return fail(format!(
-            "fmuType = {fmu_type} is not supported: this FMU implements Co-Simulation \
-             (fmi2CoSimulation = {}) only",
-            fmi2Type_fmi2CoSimulation
-        ));
-    }
+    #[allow(non_upper_case_globals)]
+    let interface = match fmu_type {
+        fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+        fmi2Type_fmi2ModelExchange => Interface::ModelExchange,
+        _ => {
+            return fail(format!(
+                "fmuType = {fmu_type} is neither fmi2ModelExchange ({}) nor fmi2CoSimulation \
+                 ({})",
+                fmi2Type_fmi2ModelExchange, fmi2Type_fmi2CoSimulation
+            ));
+        }
+    };
     // SAFETY: FMI calling conventions.
     let guid = match unsafe { c_str(guid, "fmuGUID") } {
         Err(m) => return fail(m),
@@ -203,7 +206,7 @@ unsafe fn instantiate(
             &format!("fmi2Instantiate: fmuResourceLocation = {location} (not used)"),
         );
     }
-    match crate::models::instantiate(guid, log.clone()) {
+    match crate::models::instantiate(guid, interface, log.clone()) {
         Ok(component) => ffi::into_handle(component),
         Err(m) => fail(m),
     }
@@ -778,61 +781,63 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 }
 
 // ---------------------------------------------------------------------------------------------
-// Model Exchange (FMI 2.0 chapter 3): exported, but this FMU declares Co-Simulation only.
+// Model Exchange (FMI 2.0 chapter 3)
 
-/// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
-unsafe fn model_exchange(c: fmi2Component, name: &str) -> fmi2Status {
-    // SAFETY: the caller's contract.
-    unsafe {
-        ffi::with_logger(c, |log| {
-            log.error(&format!(
-                "{name}: this FMU implements Co-Simulation only; Model Exchange functions \
-                 cannot be used"
-            ));
-        });
-    }
-    ERROR
-}
-
-/// `fmi2EnterEventMode`: Model Exchange, not available.
+/// `fmi2EnterEventMode`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2EnterEventMode") }
+    unsafe { with_instance(c, Function::EnterEventMode, |comp| comp.enter_event_mode()) }
 }
 
-/// `fmi2NewDiscreteStates`: Model Exchange, not available.
+/// `fmi2NewDiscreteStates`: the event iteration at the current time, to its end (so
+/// `newDiscreteStatesNeeded` is false); no time events (`nextEventTimeDefined` false).
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, `fmi2eventInfo` NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(
     c: fmi2Component,
     fmi2eventInfo: *mut fmi2EventInfo,
 ) -> fmi2Status {
-    let _ = fmi2eventInfo;
+    let f = Function::NewDiscreteStates;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2NewDiscreteStates") }
+    unsafe {
+        with_instance(c, f, |comp| {
+            let info = arg!(comp, f, required(fmi2eventInfo, "fmi2eventInfo"));
+            let (status, changed) = comp.new_discrete_states()?;
+            *info = fmi2EventInfo {
+                newDiscreteStatesNeeded: boolean(false),
+                terminateSimulation: boolean(false),
+                nominalsOfContinuousStatesChanged: boolean(false),
+                valuesOfContinuousStatesChanged: boolean(changed),
+                nextEventTimeDefined: boolean(false),
+                nextEventTime: 0.0,
+            };
+            Ok(status)
+        })
+    }
 }
 
-/// `fmi2EnterContinuousTimeMode`: Model Exchange, not available.
+/// `fmi2EnterContinuousTimeMode`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    let f = Function::EnterContinuousTimeMode;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2EnterContinuousTimeMode") }
+    unsafe { with_instance(c, f, |comp| comp.enter_continuous_time_mode()) }
 }
 
-/// `fmi2CompletedIntegratorStep`: Model Exchange, not available.
+/// `fmi2CompletedIntegratorStep`: nothing to do after a step (no step events, no
+/// termination; `completedIntegratorStepNotNeeded="true"`).
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, the two flags NULL or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,
@@ -840,99 +845,133 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     enterEventMode: *mut fmi2Boolean,
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    let _ = (
-        noSetFMUStatePriorToCurrentPoint,
-        enterEventMode,
-        terminateSimulation,
-    );
+    // No FMU state history is kept, so there is nothing to free.
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    let f = Function::CompletedIntegratorStep;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2CompletedIntegratorStep") }
+    unsafe {
+        with_instance(c, f, |comp| {
+            let enter = arg!(comp, f, required(enterEventMode, "enterEventMode"));
+            let terminate = arg!(
+                comp,
+                f,
+                required(terminateSimulation, "terminateSimulation")
+            );
+            (*enter, *terminate) = (boolean(false), boolean(false));
+            Ok(Status::Ok)
+        })
+    }
 }
 
-/// `fmi2SetTime`: Model Exchange, not available.
+/// `fmi2SetTime`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    let _ = time;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2SetTime") }
+    unsafe { with_instance(c, Function::SetTime, |comp| comp.set_time(time)) }
 }
 
-/// `fmi2SetContinuousStates`: Model Exchange, not available.
+/// `fmi2SetContinuousStates`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, `x` holds `nx` elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetContinuousStates(
     c: fmi2Component,
     x: *const fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    let _ = (x, nx);
+    let f = Function::SetContinuousStates;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2SetContinuousStates") }
+    unsafe {
+        with_instance(c, f, |comp| {
+            let x = arg!(comp, f, slice(x, nx, "x"));
+            comp.set_continuous_states(x)
+        })
+    }
 }
 
-/// `fmi2GetDerivatives`: Model Exchange, not available.
+/// Shared body of the four getters of continuous-time quantities: `nx` (or `ni`) elements
+/// into `out`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, `out` holds `n` writable elements.
+unsafe fn get_continuous(
+    c: fmi2Component,
+    f: Function,
+    out: *mut fmi2Real,
+    n: usize,
+    arg: &str,
+) -> fmi2Status {
+    // SAFETY: the caller's contract.
+    unsafe {
+        with_instance(c, f, |comp| {
+            let out = arg!(comp, f, slice_mut(out, n, arg));
+            comp.get_continuous(f, out)
+        })
+    }
+}
+
+/// `fmi2GetDerivatives`.
+///
+/// # Safety
+/// `c` from `fmi2Instantiate`, `derivatives` holds `nx` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDerivatives(
     c: fmi2Component,
     derivatives: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    let _ = (derivatives, nx);
+    let f = Function::GetDerivatives;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2GetDerivatives") }
+    unsafe { get_continuous(c, f, derivatives, nx, "derivatives") }
 }
 
-/// `fmi2GetEventIndicators`: Model Exchange, not available.
+/// `fmi2GetEventIndicators`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, `eventIndicators` holds `ni` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: fmi2Component,
     eventIndicators: *mut fmi2Real,
     ni: usize,
 ) -> fmi2Status {
-    let _ = (eventIndicators, ni);
+    let f = Function::GetEventIndicators;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2GetEventIndicators") }
+    unsafe { get_continuous(c, f, eventIndicators, ni, "eventIndicators") }
 }
 
-/// `fmi2GetContinuousStates`: Model Exchange, not available.
+/// `fmi2GetContinuousStates`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, `x` holds `nx` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetContinuousStates(
     c: fmi2Component,
     x: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    let _ = (x, nx);
+    let f = Function::GetContinuousStates;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2GetContinuousStates") }
+    unsafe { get_continuous(c, f, x, nx, "x") }
 }
 
-/// `fmi2GetNominalsOfContinuousStates`: Model Exchange, not available.
+/// `fmi2GetNominalsOfContinuousStates`.
 ///
 /// # Safety
-/// `c` NULL or from `fmi2Instantiate`.
+/// `c` from `fmi2Instantiate`, `x_nominal` holds `nx` writable elements.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     c: fmi2Component,
     x_nominal: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    let _ = (x_nominal, nx);
+    let f = Function::GetNominalsOfContinuousStates;
     // SAFETY: the caller's contract.
-    unsafe { model_exchange(c, "fmi2GetNominalsOfContinuousStates") }
+    unsafe { get_continuous(c, f, x_nominal, nx, "x_nominal") }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ use fmi_sys::fmi2::{fmi2Component, fmi2FMUstate, fmi2Status};
 
 use crate::instance::lifecycle::Function;
 use crate::instance::{Component, Outcome, StateBox};
-use crate::logging::{Category, Logger, Status};
+use crate::logging::{Category, Status};
 
 /// Marks a live handle; cleared when the instance is freed.
 const MAGIC: u64 = u64::from_be_bytes(*b"clutchFM");
@@ -196,18 +196,6 @@ unsafe fn guarded(
             );
             Status::Fatal.to_fmi()
         }
-    }
-}
-
-/// Like [`with_instance`] for functions that need no state check (Model Exchange functions of
-/// a co-simulation-only FMU): logs through the instance if there is one.
-///
-/// # Safety
-/// As for [`handle`].
-pub unsafe fn with_logger(c: fmi2Component, body: impl FnOnce(&Logger)) {
-    // SAFETY: the caller's contract.
-    if let Some(h) = unsafe { handle(c) } {
-        let _ = catch_unwind(AssertUnwindSafe(|| body(h.component.logger())));
     }
 }
 

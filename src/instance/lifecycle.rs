@@ -1,6 +1,10 @@
-//! The FMI 2.0 co-simulation life cycle: the instance states and the one table of which
-//! function may be called in which state (FMI 2.0 section 4.2.4, the state machine of the
-//! calling sequence for Co-Simulation, and its table of allowed calls).
+//! The FMI 2.0 life cycle of an instance, Co-Simulation and Model Exchange: the instance
+//! states and the one table of which function may be called in which state (FMI 2.0 section
+//! 4.2.4 for Co-Simulation and section 3.2.3 for Model Exchange, the state machines of the
+//! calling sequence and their tables of allowed calls). The two interfaces share the states
+//! before and after a simulation; each has its own states in between (StepComplete ... for
+//! Co-Simulation, EventMode and ContinuousTimeMode for Model Exchange), so that one table
+//! serves both: an instance of one interface never is in a state of the other.
 
 use std::fmt;
 
@@ -8,8 +12,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::variables::BaseType;
 
-/// States of an FMI 2.0 co-simulation instance. `StepInProgress` does not occur: steps are
-/// synchronous.
+/// States of an FMI 2.0 instance. `StepInProgress` does not occur: steps are synchronous.
+/// (The Model Exchange states come last so that a serialized FMU state of an earlier version
+/// keeps its meaning.)
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
     Instantiated,
@@ -20,11 +25,43 @@ pub enum State {
     Terminated,
     Error,
     Fatal,
+    /// Model Exchange: discrete states may change (after initialization, at an event).
+    EventMode,
+    /// Model Exchange: the importer's solver integrates the continuous states.
+    ContinuousTimeMode,
+}
+
+/// Which FMI 2.0 interface an instance was made for (`fmuType` of `fmi2Instantiate`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    /// The state `fmi2ExitInitializationMode` leads to.
+    pub fn initialized(self) -> State {
+        match self {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        }
+    }
+
+    /// Whether an instance of this interface can be in `state` (a restored FMU state must be
+    /// one of its own).
+    pub fn has(self, state: State) -> bool {
+        use State::*;
+        match state {
+            StepComplete | StepFailed | StepCanceled => self == Interface::CoSimulation,
+            EventMode | ContinuousTimeMode => self == Interface::ModelExchange,
+            Instantiated | InitializationMode | Terminated | Error | Fatal => true,
+        }
+    }
 }
 
 impl State {
-    const fn bit(self) -> u8 {
-        1 << self as u8
+    const fn bit(self) -> u16 {
+        1 << self as u16
     }
 }
 
@@ -37,9 +74,9 @@ impl fmt::Display for State {
 
 /// A set of states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct States(u8);
+pub struct States(u16);
 
-const ALL: [State; 8] = [
+const ALL: [State; 10] = [
     State::Instantiated,
     State::InitializationMode,
     State::StepComplete,
@@ -48,6 +85,8 @@ const ALL: [State; 8] = [
     State::Terminated,
     State::Error,
     State::Fatal,
+    State::EventMode,
+    State::ContinuousTimeMode,
 ];
 
 impl States {
@@ -86,8 +125,16 @@ impl States {
 const ALIVE: States = states(&ALL).without(Fatal);
 /// States in which variable values can be read.
 const READABLE: States = ALIVE.without(Instantiated);
-const SETTABLE: States = states(&[Instantiated, InitializationMode, StepComplete]);
-const AFTER_STEP: States = READABLE.without(InitializationMode);
+const SETTABLE: States = states(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+]);
+const AFTER_STEP: States = states(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+/// Model Exchange states in which a model exists, and the states after them.
+const ME_RUNNING: States = states(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 
 /// The FMI functions that act on an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -122,6 +169,16 @@ pub enum Function {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    SetTime,
+    SetContinuousStates,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 impl Function {
@@ -157,6 +214,16 @@ impl Function {
             Function::GetIntegerStatus => "fmi2GetIntegerStatus",
             Function::GetBooleanStatus => "fmi2GetBooleanStatus",
             Function::GetStringStatus => "fmi2GetStringStatus",
+            Function::SetTime => "fmi2SetTime",
+            Function::SetContinuousStates => "fmi2SetContinuousStates",
+            Function::EnterEventMode => "fmi2EnterEventMode",
+            Function::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Function::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Function::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Function::GetDerivatives => "fmi2GetDerivatives",
+            Function::GetEventIndicators => "fmi2GetEventIndicators",
+            Function::GetContinuousStates => "fmi2GetContinuousStates",
+            Function::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
@@ -171,7 +238,8 @@ impl Function {
         }
     }
 
-    /// The states in which the function may be called: the table of FMI 2.0 section 4.2.4.
+    /// The states in which the function may be called: the tables of FMI 2.0 sections 4.2.4
+    /// and 3.2.3.
     pub fn allowed_in(self) -> States {
         match self {
             Function::SetDebugLogging | Function::Reset => ALIVE,
@@ -179,7 +247,9 @@ impl Function {
                 states(&[Instantiated])
             }
             Function::ExitInitializationMode => states(&[InitializationMode]),
-            Function::Terminate => states(&[StepComplete, StepFailed]),
+            Function::Terminate => {
+                states(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode])
+            }
             Function::GetReal
             | Function::GetInteger
             | Function::GetBoolean
@@ -205,6 +275,16 @@ impl Function {
             | Function::GetIntegerStatus
             | Function::GetBooleanStatus
             | Function::GetStringStatus => states(&[StepComplete, StepFailed, Terminated]),
+            Function::SetTime => states(&[EventMode, ContinuousTimeMode]),
+            Function::SetContinuousStates | Function::CompletedIntegratorStep => {
+                states(&[ContinuousTimeMode])
+            }
+            Function::EnterEventMode => states(&[EventMode, ContinuousTimeMode]),
+            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => states(&[EventMode]),
+            Function::GetDerivatives
+            | Function::GetEventIndicators
+            | Function::GetContinuousStates
+            | Function::GetNominalsOfContinuousStates => ME_RUNNING,
         }
     }
 }
@@ -231,5 +311,28 @@ mod tests {
         assert!(Function::GetReal.allowed_in().contains(Error));
         assert!(!Function::Reset.allowed_in().contains(Fatal));
         assert!(!Function::CancelStep.allowed_in().contains(StepComplete));
+    }
+
+    #[test]
+    fn table_matches_the_standard_for_model_exchange() {
+        let allowed = |f: Function, s: State| f.allowed_in().contains(s);
+        assert!(allowed(Function::NewDiscreteStates, EventMode));
+        assert!(!allowed(Function::NewDiscreteStates, ContinuousTimeMode));
+        assert!(allowed(Function::SetContinuousStates, ContinuousTimeMode));
+        assert!(!allowed(Function::SetContinuousStates, EventMode));
+        assert!(
+            allowed(Function::SetTime, EventMode) && allowed(Function::SetTime, ContinuousTimeMode)
+        );
+        assert!(allowed(Function::GetDerivatives, ContinuousTimeMode));
+        assert!(!allowed(Function::GetDerivatives, Instantiated));
+        assert!(allowed(Function::SetReal, ContinuousTimeMode));
+        assert!(allowed(Function::Terminate, ContinuousTimeMode));
+        // The two interfaces' states stay apart: no Co-Simulation call in a Model Exchange
+        // state and the other way round.
+        assert!(!allowed(Function::DoStep, EventMode));
+        assert!(!allowed(Function::GetStatus, ContinuousTimeMode));
+        assert!(!allowed(Function::EnterContinuousTimeMode, StepComplete));
+        assert!(Interface::ModelExchange.has(EventMode) && !Interface::CoSimulation.has(EventMode));
+        assert!(!Interface::ModelExchange.has(StepComplete));
     }
 }

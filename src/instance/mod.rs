@@ -22,7 +22,7 @@ use crate::integrator::{ChatterGuard, StepReport};
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
 use crate::variables::{Causality, Num, Role, Roles, Scalar, Value, Values, VariableTable};
-use lifecycle::{Function, State};
+use lifecycle::{Function, Interface, State};
 use snapshot::Snapshot;
 
 /// Result of an instance method: the status to return, after the message has been logged.
@@ -117,9 +117,39 @@ pub trait Running<V> {
     fn statistics(&self) -> (u64, u64);
     /// The dynamic state (see the module documentation), encoded.
     fn save(&self) -> Result<Vec<u8>, String>;
+    /// The model as the importer's solver drives it in Model Exchange; `None` where the
+    /// running model has no Model Exchange face (the Dog's backlash event loop).
+    fn exchange(&mut self) -> Option<&mut dyn Exchange<V>> {
+        None
+    }
     /// Installs a dynamic state that [`Running::save`] encoded, after checking it against this
     /// configuration; the message names the field, its value and the rule it breaks.
     fn install(&mut self, state: &[u8]) -> Result<(), String>;
+}
+
+/// A running model in Model Exchange (FMI 2.0 chapter 3): the importer's solver sets the time
+/// and the continuous states and integrates the derivatives; the model decides its discrete
+/// state only at events ([`Exchange::event_update`]). The continuous states, event
+/// indicators and mode decisions are the ones the Co-Simulation step uses.
+pub trait Exchange<V> {
+    /// Takes the inputs in `v` (the importer sets them in either mode).
+    fn take_inputs(&mut self, v: &V);
+    fn set_time(&mut self, t: f64);
+    fn states(&self) -> &[f64];
+    /// `x` has as many elements as [`Exchange::states`] (the instance checks).
+    fn set_states(&mut self, x: &[f64]);
+    /// The time derivatives of the states in the current discrete state.
+    fn derivatives(&self, dx: &mut [f64]);
+    /// The event indicators of the current discrete state, in the domains of FMI 2.0
+    /// section 3.1 (an event when one changes between `> 0` and `<= 0`), then `1.0` in the
+    /// slots it does not use; `z` has the FMU's `numberOfEventIndicators` elements.
+    fn indicators(&self, z: &mut [f64]);
+    /// The states' nominal magnitudes (what their integration tolerances scale with).
+    fn nominals(&self, out: &mut [f64]);
+    /// The event iteration at the current time and state: the discrete state that holds
+    /// there, the states projected where it requires (speeds merged on lock), the mode
+    /// changes recorded in `report`. `true` when the continuous states changed.
+    fn event_update(&mut self, report: &mut StepReport) -> Result<bool, String>;
 }
 
 /// A clutch model behind the generic instance.
@@ -138,6 +168,12 @@ pub trait Model: Sized + Clone + Send + 'static {
     /// Takes changed tunable parameters from `vars`; an invalid change is rejected with a
     /// message and leaves the model unchanged.
     fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
+
+    /// Why this configuration cannot run in Model Exchange, if it cannot (a model without
+    /// `<ModelExchange>` in its description is refused by `fmi2Instantiate` already).
+    fn exchange_refused(&self) -> Option<String> {
+        None
+    }
 
     /// The running model behind the calls below.
     fn running(&self) -> &dyn Running<Self::Vars>;
@@ -229,6 +265,18 @@ pub trait Component {
     fn do_step(&mut self, t: f64, h: f64) -> Outcome;
     fn last_successful_time(&self) -> f64;
 
+    // Model Exchange (FMI 2.0 chapter 3).
+    fn set_time(&mut self, t: f64) -> Outcome;
+    fn set_continuous_states(&mut self, x: &[f64]) -> Outcome;
+    /// `fmi2GetContinuousStates`, `fmi2GetDerivatives`, `fmi2GetEventIndicators` or
+    /// `fmi2GetNominalsOfContinuousStates` (`function` says which) into the importer's array.
+    fn get_continuous(&mut self, function: Function, out: &mut [f64]) -> Outcome;
+    fn enter_event_mode(&mut self) -> Outcome;
+    /// `fmi2NewDiscreteStates`: the status and `valuesOfContinuousStatesChanged` (the event
+    /// iteration runs to its end in one call, so no further call is needed).
+    fn new_discrete_states(&mut self) -> Result<(Status, bool), Status>;
+    fn enter_continuous_time_mode(&mut self) -> Outcome;
+
     /// Rejects the call: logs `function: message` and returns `fmi2Error` (bad arguments, or a
     /// capability this FMU does not declare).
     fn reject(&mut self, function: Function, message: &str) -> Status;
@@ -254,6 +302,7 @@ pub struct Instance<M: Model> {
     /// The model's variable table (`M::description().table`), held to skip the lazy static's
     /// check on every access.
     table: &'static VariableTable<M::Vars>,
+    interface: Interface,
     state: State,
     vars: M::Vars,
     experiment: Experiment,
@@ -263,10 +312,16 @@ pub struct Instance<M: Model> {
 }
 
 impl<M: Model> Instance<M> {
+    /// A Co-Simulation instance.
     pub fn new(log: Logger) -> Instance<M> {
+        Instance::for_interface(log, Interface::CoSimulation)
+    }
+
+    pub fn for_interface(log: Logger, interface: Interface) -> Instance<M> {
         Instance {
             log,
             table: &M::description().table,
+            interface,
             state: State::Instantiated,
             vars: M::Vars::default(),
             experiment: Experiment::default(),
@@ -337,7 +392,18 @@ impl<M: Model> Instance<M> {
             );
         }
         if access.role == Role::Output {
-            return format!("{name} (value reference {vr}) is an output and cannot be set");
+            let what = match table.field(vr).map(|f| f.meta.causality) {
+                Some(Causality::Local) => "a state derivative the model computes",
+                _ => "an output",
+            };
+            return format!("{name} (value reference {vr}) is {what} and cannot be set");
+        }
+        if access.role == Role::TunableParameter {
+            return format!(
+                "{name} (value reference {vr}) is a tunable parameter: it can be set between \
+                 communication steps or in Event Mode, not in state {}",
+                self.state
+            );
         }
         format!(
             "{name} (value reference {vr}) is a fixed parameter: it can be set only before \
@@ -390,7 +456,61 @@ impl<M: Model> Instance<M> {
         if self.state == State::InitializationMode && reads_outputs {
             self.preview_for(function)?;
         }
+        if self.exchanging() && reads_outputs {
+            self.refresh_outputs();
+        }
         Ok(Status::Ok)
+    }
+
+    /// In a Model Exchange state in which the importer changes time, states and inputs
+    /// between calls (so outputs are computed when they are read).
+    #[inline(always)]
+    fn exchanging(&self) -> bool {
+        matches!(self.state, State::EventMode | State::ContinuousTimeMode)
+    }
+
+    /// The outputs at the time, states and inputs the importer has set (Model Exchange).
+    #[inline(never)]
+    fn refresh_outputs(&mut self) {
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
+        exchange_of(model).take_inputs(&self.vars);
+        model.write_outputs(&mut self.vars);
+    }
+
+    /// The checks and the model of a Model Exchange call that evaluates the model: the
+    /// inputs finite, then the model with the inputs taken.
+    fn exchange_now(&mut self, f: Function) -> Result<&mut dyn Exchange<M::Vars>, Status> {
+        if let Err(m) = self.check_inputs() {
+            return Err(self.fail(f, &m));
+        }
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
+        let exchange = exchange_of(model);
+        exchange.take_inputs(&self.vars);
+        Ok(exchange)
+    }
+
+    /// Refuses an array of `len` elements where the FMU has `expected`.
+    fn count(
+        &mut self,
+        f: Function,
+        arg: &str,
+        len: usize,
+        expected: usize,
+        what: &str,
+    ) -> Outcome {
+        if len == expected {
+            return Ok(Status::Ok);
+        }
+        Err(self.fail(
+            f,
+            &format!("{arg} = {len} does not match the {expected} {what} of this FMU"),
+        ))
     }
 
     /// The outputs computed for getter `function` in initialization mode, or its failure
@@ -416,7 +536,7 @@ impl<M: Model> Instance<M> {
             .table
             .check(base, vr, settable_in(self.state))
             .map_err(|r| self.refuse(function, r, true))?;
-        if self.state == State::StepComplete && met.meets(PARAMETERS) {
+        if matches!(self.state, State::StepComplete | State::EventMode) && met.meets(PARAMETERS) {
             return self.retune_with(function, vr, write);
         }
         for (i, &r) in vr.iter().enumerate() {
@@ -439,7 +559,10 @@ impl<M: Model> Instance<M> {
         for (i, &r) in vr.iter().enumerate() {
             write(&mut next, i, r).expect("checked above");
         }
-        let model = self.model.as_mut().expect("a model exists in StepComplete");
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists after initialization");
         if let Err(m) = model.retune(&next) {
             return Err(self.fail(function, &format!("rejected, nothing changed: {m}")));
         }
@@ -627,15 +750,29 @@ impl<M: Model> Component for Instance<M> {
         let f = Function::ExitInitializationMode;
         self.check_inputs()
             .map_err(|m| self.fail_into_error(f, &m))?;
-        let model = M::initialize(&self.vars, &self.experiment, &mut self.report)
+        let mut model = M::initialize(&self.vars, &self.experiment, &mut self.report)
             .map_err(|m| self.fail_into_error(f, &m))?;
+        if self.interface == Interface::ModelExchange {
+            let refused = match model.exchange_refused() {
+                Some(why) => Some(why),
+                None if model.running_mut().exchange().is_none() => Some(
+                    "this configuration has no Model Exchange form; use Co-Simulation \
+                     (fmuType = fmi2CoSimulation)"
+                        .to_owned(),
+                ),
+                None => None,
+            };
+            if let Some(why) = refused {
+                return Err(self.fail_into_error(f, &why));
+            }
+        }
         model.write_outputs(&mut self.vars);
         self.log_events();
         self.check_outputs()
             .map_err(|m| self.fail_into_error(f, &format!("at the start time: {m}")))?;
         self.last_successful_time = model.time();
         self.model = Some(model);
-        self.state = State::StepComplete;
+        self.state = self.interface.initialized();
         self.info(f, || {
             format!("initialized at t = {}", Num(self.last_successful_time))
         });
@@ -765,6 +902,95 @@ impl<M: Model> Component for Instance<M> {
         self.last_successful_time
     }
 
+    fn set_time(&mut self, t: f64) -> Outcome {
+        if !t.is_finite() {
+            let m = format!("time = {t} must be a finite number", t = Num(t));
+            return Err(self.fail(Function::SetTime, &m));
+        }
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
+        exchange_of(model).set_time(t);
+        self.last_successful_time = t;
+        Ok(Status::Ok)
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
+        let f = Function::SetContinuousStates;
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
+        let n = exchange_of(model).states().len();
+        self.count(f, "nx", x.len(), n, "continuous states")?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            let m = format!(
+                "x[{i}] = {v}; continuous states must be finite numbers",
+                v = Num(x[i])
+            );
+            return Err(self.fail(f, &m));
+        }
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
+        exchange_of(model).set_states(x);
+        Ok(Status::Ok)
+    }
+
+    fn get_continuous(&mut self, function: Function, out: &mut [f64]) -> Outcome {
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
+        let nx = exchange_of(model).states().len();
+        let nz = M::description()
+            .info
+            .exchange
+            .map_or(0, |e| e.event_indicators);
+        match function {
+            Function::GetEventIndicators => {
+                self.count(function, "ni", out.len(), nz, "event indicators")?
+            }
+            _ => self.count(function, "nx", out.len(), nx, "continuous states")?,
+        };
+        let exchange = self.exchange_now(function)?;
+        match function {
+            Function::GetContinuousStates => out.copy_from_slice(exchange.states()),
+            Function::GetDerivatives => exchange.derivatives(out),
+            Function::GetEventIndicators => exchange.indicators(out),
+            Function::GetNominalsOfContinuousStates => exchange.nominals(out),
+            _ => unreachable!("{} reads no continuous-time quantity", function.name()),
+        }
+        Ok(Status::Ok)
+    }
+
+    fn enter_event_mode(&mut self) -> Outcome {
+        self.state = State::EventMode;
+        Ok(Status::Ok)
+    }
+
+    fn new_discrete_states(&mut self) -> Result<(Status, bool), Status> {
+        let f = Function::NewDiscreteStates;
+        let mut report = std::mem::take(&mut self.report);
+        let changed = self
+            .exchange_now(f)
+            .map(|exchange| exchange.event_update(&mut report));
+        self.report = report;
+        let changed = match changed? {
+            Ok(changed) => changed,
+            Err(m) => return Err(self.fail_into_error(f, &m)),
+        };
+        self.log_events();
+        Ok((self.chatter_status(f), changed))
+    }
+
+    fn enter_continuous_time_mode(&mut self) -> Outcome {
+        self.state = State::ContinuousTimeMode;
+        Ok(Status::Ok)
+    }
+
     fn reject(&mut self, function: Function, message: &str) -> Status {
         self.fail(function, message)
     }
@@ -790,9 +1016,26 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn set_state(&mut self, state: &StateBox) -> Outcome {
+        let f = Function::SetFmuState;
         let Some(s) = state.downcast_ref::<Snapshot<M>>() else {
-            return Err(self.fail(Function::SetFmuState, OTHER_MODEL));
+            return Err(self.fail(f, OTHER_MODEL));
         };
+        if !self.interface.has(s.state) {
+            return Err(self.fail(
+                f,
+                &format!(
+                    "FMUstate was taken in state {}, which an instance for {:?} is never in; a \
+                     state of a Co-Simulation instance cannot be restored into a Model Exchange \
+                     instance or the other way round",
+                    s.state, self.interface
+                ),
+            ));
+        }
+        if matches!(s.state, State::EventMode | State::ContinuousTimeMode)
+            && let Some(why) = s.model.as_ref().and_then(M::exchange_refused)
+        {
+            return Err(self.fail(f, &format!("FMUstate cannot run in Model Exchange: {why}")));
+        }
         self.state = s.state;
         self.vars = s.vars.clone();
         self.experiment = s.experiment;
@@ -817,6 +1060,15 @@ impl<M: Model> Component for Instance<M> {
     }
 }
 
+/// The Model Exchange face of a model that passed `fmi2ExitInitializationMode` in Model
+/// Exchange, which checked that it has one.
+fn exchange_of<M: Model>(model: &mut M) -> &mut dyn Exchange<M::Vars> {
+    model
+        .running_mut()
+        .exchange()
+        .expect("a model in Model Exchange has a Model Exchange form")
+}
+
 const ANY_ROLE: Roles = Roles::NONE
     .with(Role::Output)
     .with(Role::Input)
@@ -826,16 +1078,20 @@ const PARAMETERS: Roles = Roles::NONE
     .with(Role::FixedParameter)
     .with(Role::TunableParameter);
 
-/// The roles `fmi2Set*` may set in `state` (FMI 2.0 section 4.2.4): anything but outputs
-/// before `fmi2ExitInitializationMode`, inputs and tunable parameters between steps. The
-/// setters are allowed in no other state.
+/// The roles `fmi2Set*` may set in `state` (FMI 2.0 sections 4.2.4 and 3.2.3): anything but
+/// outputs before `fmi2ExitInitializationMode`, inputs and tunable parameters between steps
+/// and in Event Mode, inputs in Continuous-Time Mode. The setters are allowed in no other
+/// state.
 fn settable_in(state: State) -> Roles {
     match state {
         State::Instantiated | State::InitializationMode => Roles::NONE
             .with(Role::Input)
             .with(Role::FixedParameter)
             .with(Role::TunableParameter),
-        State::StepComplete => Roles::NONE.with(Role::Input).with(Role::TunableParameter),
+        State::StepComplete | State::EventMode => {
+            Roles::NONE.with(Role::Input).with(Role::TunableParameter)
+        }
+        State::ContinuousTimeMode => Roles::NONE.with(Role::Input),
         _ => Roles::NONE,
     }
 }

@@ -177,7 +177,10 @@ pub fn deserialize<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapshot<M>, St
         (
             State::Instantiated | State::InitializationMode | State::Error,
             None
-        ) | (State::StepComplete | State::Terminated, Some(_))
+        ) | (
+            State::StepComplete | State::Terminated | State::EventMode | State::ContinuousTimeMode,
+            Some(_)
+        )
     );
     if !consistent || !p.last_successful_time.is_finite() {
         return Err(format!(

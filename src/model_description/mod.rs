@@ -26,6 +26,21 @@ pub struct ModelInfo<V: 'static> {
     pub description: &'static str,
     pub fields: &'static [Field<V>],
     pub default_experiment: DefaultExperiment,
+    /// What Model Exchange needs, for a model that offers it beside Co-Simulation.
+    pub exchange: Option<ExchangeInfo>,
+}
+
+/// What a model offering Model Exchange (FMI 2.0 chapter 3) states beyond its variables.
+#[derive(Clone, Copy, Debug)]
+pub struct ExchangeInfo {
+    /// The continuous states in the order of the state vector, each as the names of its
+    /// variable and of its derivative's variable.
+    pub states: &'static [(&'static str, &'static str)],
+    /// `numberOfEventIndicators`: as many as the model's discrete state can use at once.
+    pub event_indicators: usize,
+    /// The inputs and states each output and each derivative depends on directly (FMI 2.0
+    /// section 2.2.8), by name: the `dependencies` of `<Outputs>` and `<Derivatives>`.
+    pub dependencies: &'static [(&'static str, &'static [&'static str])],
 }
 
 /// `<DefaultExperiment>`: what `fmpy simulate` runs with nothing set.
@@ -93,6 +108,62 @@ fn document<V: Default + 'static>(
         .filter(|(_, v)| v.meta.causality == Causality::Output)
         .map(|(i, _)| i + 1)
         .collect();
+    let index = |name: &str| {
+        variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| i + 1)
+            .unwrap_or_else(|| panic!("{}: no variable {name}", info.identifier))
+    };
+    let exchange = info.exchange.as_ref();
+    // A derivative's variable names its state (`derivative` attribute).
+    let state_of = |i: usize| {
+        exchange?
+            .states
+            .iter()
+            .find(|(_, der)| index(der) == i)
+            .map(|(state, _)| index(state))
+    };
+    let derivatives: Vec<usize> = exchange.map_or(Vec::new(), |e| {
+        e.states.iter().map(|(_, der)| index(der)).collect()
+    });
+    // Co-Simulation only: an output is the value at the communication point, computed by the
+    // last step, so setting an input changes none of them before the next fmi2DoStep (no
+    // output depends directly on an input: empty lists). With Model Exchange an output is a
+    // function of the inputs and states at the time set (the torque of a locked clutch is
+    // the required torque, from the external torques): the lists the model gives, which
+    // hold for Co-Simulation too (there they name more than an output depends on).
+    let dependencies = |i: usize| match exchange {
+        None => Some(String::new()),
+        Some(e) => {
+            let name = &variables[i - 1].name;
+            let (_, knowns) = e
+                .dependencies
+                .iter()
+                .find(|(unknown, _)| unknown == name)
+                .unwrap_or_else(|| panic!("{}: no dependencies of {name}", info.identifier));
+            let mut known: Vec<usize> = knowns.iter().map(|k| index(k)).collect();
+            known.sort_unstable();
+            Some(
+                known
+                    .iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            )
+        }
+    };
+    let mut initial: Vec<usize> = outputs.iter().chain(&derivatives).copied().collect();
+    initial.sort_unstable();
+    let unknowns = |list: &[usize], deps: &dyn Fn(usize) -> Option<String>| xml::Unknowns {
+        unknowns: list
+            .iter()
+            .map(|&index| xml::Unknown {
+                index,
+                dependencies: deps(index),
+            })
+            .collect(),
+    };
 
     xml::Document {
         fmi_version: "2.0",
@@ -105,7 +176,19 @@ fn document<V: Default + 'static>(
         license: "MIT OR Apache-2.0",
         generation_tool: concat!("clutch-fmu ", env!("CARGO_PKG_VERSION")),
         variable_naming_convention: "structured",
-        number_of_event_indicators: 0,
+        number_of_event_indicators: exchange.map_or(0, |e| {
+            u32::try_from(e.event_indicators).expect("fewer than 2^32 indicators")
+        }),
+        model_exchange: exchange.map(|_| xml::ModelExchange {
+            model_identifier: info.identifier,
+            needs_execution_tool: false,
+            completed_integrator_step_not_needed: true,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        }),
         co_simulation: xml::CoSimulation {
             model_identifier: info.identifier,
             needs_execution_tool: false,
@@ -142,41 +225,34 @@ fn document<V: Default + 'static>(
             step_size: info.default_experiment.step_size,
         },
         model_variables: xml::ModelVariables {
-            variables: variables.iter().map(scalar_variable).collect(),
+            variables: variables
+                .iter()
+                .enumerate()
+                .map(|(i, v)| scalar_variable(v, state_of(i + 1)))
+                .collect(),
         },
         model_structure: xml::ModelStructure {
-            // Outputs are the values at the communication point, computed by the last step:
-            // setting an input changes none of them before the next fmi2DoStep, so no output
-            // depends directly on an input (empty dependency lists).
-            outputs: xml::Unknowns {
-                unknowns: outputs
-                    .iter()
-                    .map(|&index| xml::Unknown {
-                        index,
-                        dependencies: Some(String::new()),
-                    })
-                    .collect(),
-            },
-            // Every output is calculated during initialization from the parameters and the
-            // inputs; absent dependencies state exactly that (depends on all knowns).
-            initial_unknowns: xml::Unknowns {
-                unknowns: outputs
-                    .iter()
-                    .map(|&index| xml::Unknown {
-                        index,
-                        dependencies: None,
-                    })
-                    .collect(),
-            },
+            outputs: unknowns(&outputs, &dependencies),
+            derivatives: exchange.map(|_| unknowns(&derivatives, &dependencies)),
+            // Every output (and derivative) is calculated during initialization from the
+            // parameters and the inputs; absent dependencies state exactly that (depends on
+            // all knowns).
+            initial_unknowns: unknowns(&initial, &|_| None),
         },
     }
 }
 
-fn scalar_variable(v: &crate::variables::ScalarVariable<'_>) -> xml::ScalarVariable {
+/// The XML of variable `v`; `derivative_of` is the index of the state it is the derivative
+/// of, if it is one.
+fn scalar_variable(
+    v: &crate::variables::ScalarVariable<'_>,
+    derivative_of: Option<usize>,
+) -> xml::ScalarVariable {
     let causality = match v.meta.causality {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
         Causality::Output => "output",
+        Causality::Local => "local",
     };
     let variability = match v.meta.variability {
         Variability::Fixed => "fixed",
@@ -184,8 +260,9 @@ fn scalar_variable(v: &crate::variables::ScalarVariable<'_>) -> xml::ScalarVaria
         Variability::Discrete => "discrete",
         Variability::Continuous => "continuous",
     };
-    // Outputs are calculated and carry no start value; parameters and inputs do.
-    let has_start = v.meta.causality != Causality::Output;
+    // Outputs and derivatives are calculated and carry no start value; parameters and
+    // inputs do.
+    let has_start = matches!(v.meta.causality, Causality::Parameter | Causality::Input);
     let ty = match (v.meta.kind, v.start) {
         (Kind::Real { quantity, min, max }, Value::Real(start)) => xml::TypeElement::Real {
             declared_type: quantity.map(|q| q.name),
@@ -194,6 +271,7 @@ fn scalar_variable(v: &crate::variables::ScalarVariable<'_>) -> xml::ScalarVaria
             min,
             max,
             start: has_start.then_some(start),
+            derivative: derivative_of,
         },
         (Kind::Integer { min, max }, Value::Integer(start)) => xml::TypeElement::Integer {
             min,

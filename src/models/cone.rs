@@ -11,8 +11,10 @@
 //! iteration (`Clutch::next_mode`), at the start of a step and at located events.
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::{self, Dopri5, Exact, Hybrid, Indicators, Rhs, Simulation, Transition};
-use crate::model_description::{DefaultExperiment, Description, ModelInfo};
+use crate::integrator::{
+    self, Dopri5, Exact, Hybrid, Indicators, MAX_INDICATORS, Rhs, Simulation, Transition,
+};
+use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
 use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
@@ -151,13 +153,26 @@ model_variables! {
         enable_hard_stop: bool = true, Meta::boolean_parameter();
         /// Which linkage displacement engages the clutch (ConservingPort)
         linkage_travel_direction: i32 = 1, Meta::enum_parameter(&LINKAGE_TRAVEL_DIRECTION);
+
+        /// Time derivative of phi_B, the state derivative of Model Exchange (equals w_B)
+        der_phi_B: f64 = 0.0, Meta::derivative("der(phi_B)", &ANGULAR_VELOCITY);
+        /// Time derivative of phi_F (equals w_F)
+        der_phi_F: f64 = 0.0, Meta::derivative("der(phi_F)", &ANGULAR_VELOCITY);
+        /// Angular acceleration of the drive shaft B
+        der_w_B: f64 = 0.0, Meta::derivative("der(w_B)", &ANGULAR_ACCELERATION);
+        /// Angular acceleration of the driven shaft F
+        der_w_F: f64 = 0.0, Meta::derivative("der(w_F)", &ANGULAR_ACCELERATION);
+        /// Time derivative of E_loss: the dissipated power of the current mode
+        der_E_loss: f64 = 0.0, Meta::derivative("der(E_loss)", &POWER);
+        /// Time derivative of the clutch temperature T (0 in non-thermal models)
+        der_T: f64 = 0.0, Meta::derivative("der(T)", &TEMPERATURE_RATE);
     }
 }
 
 static INFO: ModelInfo<ConeVariables> = ModelInfo {
     identifier: "Cone",
     name: "Cone",
-    guid: "{728b4624-397a-5934-8a4c-279997f0992e}",
+    guid: "{498573b6-2f05-5c15-8b7b-539575abd829}",
     description: "Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: ConeVariables::FIELDS,
@@ -167,7 +182,50 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
         step_size: 1e-3,
         tolerance: 1e-6,
     },
+    exchange: Some(ExchangeInfo {
+        // The state vector's order (PHI_B .. TEMP).
+        states: &[
+            ("phi_B", "der(phi_B)"),
+            ("phi_F", "der(phi_F)"),
+            ("w_B", "der(w_B)"),
+            ("w_F", "der(w_F)"),
+            ("E_loss", "der(E_loss)"),
+            ("T", "der(T)"),
+        ],
+        event_indicators: MAX_INDICATORS,
+        dependencies: &[
+            ("w_B", &["w_B"]),
+            ("w_F", &["w_F"]),
+            ("phi_B", &["phi_B"]),
+            ("phi_F", &["phi_F"]),
+            ("w", &["w_B", "w_F"]),
+            ("tau", TORQUE_KNOWNS),
+            ("tau_K", FORCE_KNOWNS),
+            ("tau_S", FORCE_KNOWNS),
+            ("F_N", &["N"]),
+            ("mode", TORQUE_KNOWNS),
+            ("locked", TORQUE_KNOWNS),
+            ("engaged", FORCE_KNOWNS),
+            ("P_loss", FORCE_KNOWNS),
+            ("E_loss", &["E_loss"]),
+            ("T", &["T"]),
+            ("X", &[]),
+            ("der(phi_B)", &["w_B"]),
+            ("der(phi_F)", &["w_F"]),
+            ("der(w_B)", TORQUE_KNOWNS),
+            ("der(w_F)", TORQUE_KNOWNS),
+            ("der(E_loss)", FORCE_KNOWNS),
+            ("der(T)", &["Q_H", "N", "w_B", "w_F", "T"]),
+        ],
+    }),
 };
+
+/// What the friction torque and the dissipation depend on in Model Exchange: the normal
+/// force and, through the friction tables, slip and temperature.
+const FORCE_KNOWNS: &[&str] = &["N", "w_B", "w_F", "T"];
+/// What the clutch torque, the accelerations and the mode depend on: the external torques
+/// (the torque a locked clutch must carry) and the friction torque's knowns.
+const TORQUE_KNOWNS: &[&str] = &["tau_B", "tau_F", "N", "w_B", "w_F", "T"];
 
 static DESCRIPTION: std::sync::LazyLock<Description<ConeVariables>> =
     std::sync::LazyLock::new(|| Description::new(&INFO));
@@ -601,13 +659,21 @@ impl Rhs<NX> for Clutch {
     fn derivatives(&self, t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
         // Locked: the shafts move as one and nothing is dissipated, whatever the friction
         // coefficients are, so the friction quantities are not needed.
+        let q = (self.mode.clutch != ClutchMode::Locked).then(|| self.quantities(t, x));
+        *dx = self.rates(x, q.as_ref());
+    }
+}
+
+impl Clutch {
+    /// The state derivatives at `x` from its quantities (`None` when locked, where they are
+    /// not needed).
+    fn rates(&self, x: &[f64; NX], q: Option<&Quantities>) -> [f64; NX] {
         let locked = self.mode.clutch == ClutchMode::Locked;
-        let (tau, p_loss) = if locked {
-            (0.0, 0.0)
-        } else {
-            let q = self.quantities(t, x);
-            (q.tau, q.p_loss)
+        let (tau, p_loss) = match q {
+            Some(q) if !locked => (q.tau, q.p_loss),
+            _ => (0.0, 0.0),
         };
+        let mut dx = [0.0; NX];
         (dx[W_B], dx[W_F]) = self
             .p
             .shafts
@@ -619,6 +685,7 @@ impl Rhs<NX> for Clutch {
             .p
             .thermal
             .map_or(0.0, |m| m.temperature_rate(p_loss, self.u.q_h));
+        dx
     }
 }
 
@@ -928,6 +995,13 @@ impl System<NX> for Clutch {
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
         v.X = self.p.linkage.map_or(0.0, |l| l.dir * q.x_e);
+        let dx = self.rates(x, Some(&q));
+        v.der_phi_B = dx[PHI_B];
+        v.der_phi_F = dx[PHI_F];
+        v.der_w_B = dx[W_B];
+        v.der_w_F = dx[W_F];
+        v.der_E_loss = dx[E_LOSS];
+        v.der_T = dx[TEMP];
     }
 }
 
@@ -986,6 +1060,18 @@ impl Model for Cone {
             settled: None,
         };
         Ok(Cone { sim })
+    }
+
+    /// The shift linkage follows its exact trajectory in time, which is no state an
+    /// importer's solver could integrate (yet).
+    fn exchange_refused(&self) -> Option<String> {
+        self.sim.sys.p.linkage.map(|_| {
+            "shift_linkage_model = ConservingPort is not available in Model Exchange yet (the \
+             linkage position is no continuous state of this version); use \
+             shift_linkage_model = PhysicalSignal, or Co-Simulation (fmuType = \
+             fmi2CoSimulation), which simulates the linkage"
+                .to_owned()
+        })
     }
 
     fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {

@@ -11,6 +11,7 @@ pub mod shared;
 
 use std::marker::PhantomData;
 
+use crate::instance::lifecycle::Interface;
 use crate::instance::{Component, Instance, Model};
 use crate::logging::Logger;
 use crate::model_description::DefaultExperiment;
@@ -37,8 +38,10 @@ pub trait Registered: Sync {
     fn variables(&self) -> Vec<ScalarVariable<'static>>;
     /// The name of the scalar variable `vr` (`None` if there is none).
     fn variable_name(&self, vr: u32) -> Option<String>;
-    /// A new instance (`fmi2Instantiate` after its checks).
-    fn instantiate(&self, log: Logger) -> Box<dyn Component>;
+    /// Whether its description offers Model Exchange beside Co-Simulation.
+    fn offers_exchange(&self) -> bool;
+    /// A new instance for `interface` (`fmi2Instantiate` after its checks).
+    fn instantiate(&self, interface: Interface, log: Logger) -> Box<dyn Component>;
 
     // For the packer's documentation page.
     /// The `description` attribute of its model description: what the model is, in a sentence.
@@ -70,8 +73,11 @@ impl<M: Model> Registered for Entry<M> {
     fn variable_name(&self, vr: u32) -> Option<String> {
         M::description().table.name(vr)
     }
-    fn instantiate(&self, log: Logger) -> Box<dyn Component> {
-        Box::new(Instance::<M>::new(log))
+    fn offers_exchange(&self) -> bool {
+        M::description().info.exchange.is_some()
+    }
+    fn instantiate(&self, interface: Interface, log: Logger) -> Box<dyn Component> {
+        Box::new(Instance::<M>::for_interface(log, interface))
     }
 
     fn description(&self) -> &'static str {
@@ -99,11 +105,22 @@ pub fn find(identifier: &str) -> Option<&'static dyn Registered> {
         .find(|m| m.identifier() == identifier)
 }
 
-/// A new instance of the model whose GUID is `guid`. One binary serves every model; the GUID
-/// an importer passes comes from the modelDescription.xml beside it.
-pub fn instantiate(guid: &str, log: Logger) -> Result<Box<dyn Component>, String> {
+/// A new instance of the model whose GUID is `guid`, for `interface`. One binary serves every
+/// model; the GUID an importer passes comes from the modelDescription.xml beside it.
+pub fn instantiate(
+    guid: &str,
+    interface: Interface,
+    log: Logger,
+) -> Result<Box<dyn Component>, String> {
     match MODELS.iter().find(|m| m.guid() == guid) {
-        Some(model) => Ok(model.instantiate(log)),
+        Some(model) if interface == Interface::ModelExchange && !model.offers_exchange() => {
+            Err(format!(
+                "fmuType = fmi2ModelExchange: {}.fmu implements Co-Simulation only (its \
+                 modelDescription.xml has no <ModelExchange>); use fmi2CoSimulation",
+                model.identifier()
+            ))
+        }
+        Some(model) => Ok(model.instantiate(interface, log)),
         None => {
             let known: Vec<String> = MODELS
                 .iter()

@@ -26,7 +26,7 @@ use crate::physics::table::Axis;
 use crate::variables::Num;
 
 use super::shared::{HeldInputs, finite};
-use crate::instance::Running;
+use crate::instance::{Exchange, Running};
 
 /// What a hybrid system integrated by Dormand-Prince supplies to run as a model.
 pub trait System<const N: usize>: HeldInputs<N> {
@@ -79,13 +79,7 @@ impl<S: System<N> + Clone, const N: usize> Running<S::Vars> for Simulation<S, N>
     /// the integrator's stored derivative is stale, and the linkage's trajectory starts anew
     /// from where the old one has taken it.
     fn do_step(&mut self, v: &S::Vars, t_end: f64, report: &mut StepReport) -> Result<(), String> {
-        let u = S::inputs(v);
-        if *self.sys.held() != u {
-            let x_e = self.sys.x_e(self.t);
-            *self.sys.held() = u;
-            self.sys.restart_linkage(self.t, x_e);
-            self.restart();
-        }
+        self.hold(S::inputs(v));
         integrator::advance(
             &mut self.sys,
             &mut self.solver,
@@ -129,6 +123,87 @@ impl<S: System<N> + Clone, const N: usize> Running<S::Vars> for Simulation<S, N>
         (self.t, self.x) = (saved.t, saved.x);
         self.settled = None;
         Ok(())
+    }
+
+    fn exchange(&mut self) -> Option<&mut dyn Exchange<S::Vars>> {
+        Some(self)
+    }
+}
+
+impl<S: System<N> + Clone, const N: usize> Simulation<S, N> {
+    /// Holds inputs `u` from now on. New inputs change the right-hand side: the integrator's
+    /// stored derivative is stale, and the linkage's trajectory starts anew from where the
+    /// old one has taken it.
+    fn hold(&mut self, u: S::Inputs) {
+        if *self.sys.held() != u {
+            let x_e = self.sys.x_e(self.t);
+            *self.sys.held() = u;
+            self.sys.restart_linkage(self.t, x_e);
+            self.restart();
+        }
+    }
+}
+
+/// Model Exchange: the importer's solver integrates the same right-hand side, the same
+/// indicators tell it where the mode must be decided anew, and the event iteration of
+/// Co-Simulation decides it.
+impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N> {
+    fn take_inputs(&mut self, v: &S::Vars) {
+        self.hold(S::inputs(v));
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.t = t;
+        self.settled = None;
+    }
+
+    fn states(&self) -> &[f64] {
+        &self.x
+    }
+
+    fn set_states(&mut self, x: &[f64]) {
+        self.x.copy_from_slice(x);
+        self.settled = None;
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) {
+        let mut d = [0.0; N];
+        self.sys.derivatives(self.t, &self.x, &mut d);
+        dx.copy_from_slice(&d);
+    }
+
+    /// Ours hold while non-negative and signal an event once negative ([`Hybrid`]); FMI's
+    /// domains are `> 0` and `<= 0`, so an indicator at exactly zero, which still holds, is
+    /// reported as the smallest positive number: the domain changes exactly when ours does.
+    fn indicators(&self, z: &mut [f64]) {
+        let g = self.sys.indicators(self.t, &self.x);
+        for (i, z) in z.iter_mut().enumerate() {
+            *z = match g.values[..g.len].get(i) {
+                Some(&g) if g == 0.0 => f64::MIN_POSITIVE,
+                Some(&g) => g,
+                None => 1.0,
+            };
+        }
+    }
+
+    /// The scales of the integrator's own error weights (absolute tolerance over relative
+    /// tolerance: speeds, energy, temperature); 1 for the angles, which it leaves out.
+    fn nominals(&self, out: &mut [f64]) {
+        for (out, &atol) in out.iter_mut().zip(&self.solver.atol) {
+            *out = if atol > 0.0 {
+                atol / self.solver.rtol
+            } else {
+                1.0
+            };
+        }
+    }
+
+    fn event_update(&mut self, report: &mut StepReport) -> Result<bool, String> {
+        report.clear();
+        let before = self.x;
+        integrator::decide_mode(&mut self.sys, self.t, &mut self.x, report)
+            .map_err(|e| e.message)?;
+        Ok(self.x != before)
     }
 }
 

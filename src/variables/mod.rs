@@ -42,6 +42,8 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// Computed by the model and not an output: the state derivatives of Model Exchange.
+    Local,
 }
 
 /// `variability` of a variable (FMI 2.0 section 2.2.7).
@@ -126,6 +128,8 @@ pub struct Meta {
     pub causality: Causality,
     pub variability: Variability,
     pub kind: Kind,
+    /// The variable's name where it is not the field's (a name that is no Rust identifier).
+    pub name: Option<&'static str>,
 }
 
 impl Meta {
@@ -134,7 +138,15 @@ impl Meta {
             causality,
             variability,
             kind,
+            name: None,
         }
+    }
+    /// The time derivative of a continuous state, named `name` (`der(<state>)`, FMI 2.0
+    /// section 2.2.7): a local Real variable of the given quantity.
+    pub const fn derivative(name: &'static str, q: &'static Quantity) -> Meta {
+        let mut meta = Meta::new(Causality::Local, Variability::Continuous, real(q));
+        meta.name = Some(name);
+        meta
     }
     /// A continuous Real input of the given quantity.
     pub const fn input(q: &'static Quantity) -> Meta {
@@ -462,7 +474,10 @@ macro_rules! model_variables {
             /// The declaration of every field, in value-reference order.
             pub const FIELDS: &'static [$crate::variables::Field<$name>] = &[
                 $( $crate::variables::Field {
-                    name: stringify!($field),
+                    name: match $meta.name {
+                        Some(name) => name,
+                        None => stringify!($field),
+                    },
                     description: concat!($($doc),+),
                     meta: $meta,
                     shape: <$ty as $crate::variables::Storage>::SHAPE,
@@ -492,7 +507,8 @@ pub enum Role {
 impl Role {
     pub const fn of(meta: Meta) -> Role {
         match (meta.causality, meta.variability) {
-            (Causality::Output, _) => Role::Output,
+            // Read-only, written by the model like the outputs.
+            (Causality::Output | Causality::Local, _) => Role::Output,
             (Causality::Input, _) => Role::Input,
             (Causality::Parameter, Variability::Tunable) => Role::TunableParameter,
             (Causality::Parameter, _) => Role::FixedParameter,

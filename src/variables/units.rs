@@ -135,6 +135,16 @@ pub static J_PER_K: Unit = Unit {
     base: base(1, 2, -2, -1, 0),
     display_units: &[display("kJ/K", 1e-3)],
 };
+pub static RAD_PER_S2: Unit = Unit {
+    name: "rad/s2",
+    base: base(0, 0, -2, 0, 1),
+    display_units: &[],
+};
+pub static K_PER_S: Unit = Unit {
+    name: "K/s",
+    base: base(0, 0, -1, 1, 0),
+    display_units: &[],
+};
 pub static ONE: Unit = Unit {
     name: "1",
     base: base(0, 0, 0, 0, 0),
@@ -151,6 +161,8 @@ const fn quantity(name: &'static str, unit: &'static Unit, du: Option<&'static s
 
 pub static TORQUE: Quantity = quantity("Torque", &NEWTON_METRE, None);
 pub static ANGULAR_VELOCITY: Quantity = quantity("AngularVelocity", &RAD_PER_S, Some("rpm"));
+pub static ANGULAR_ACCELERATION: Quantity = quantity("AngularAcceleration", &RAD_PER_S2, None);
+pub static TEMPERATURE_RATE: Quantity = quantity("TemperatureRate", &K_PER_S, None);
 pub static ANGLE: Quantity = quantity("Angle", &RAD, Some("deg"));
 pub static FORCE: Quantity = quantity("Force", &NEWTON, None);
 pub static INERTIA: Quantity = quantity("MomentOfInertia", &KG_M2, None);

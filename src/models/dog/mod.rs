@@ -255,6 +255,7 @@ static INFO: ModelInfo<DogVariables> = ModelInfo {
     description: "Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: DogVariables::FIELDS,
+    exchange: None,
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 0.1,

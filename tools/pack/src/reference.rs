@@ -16,7 +16,7 @@ use std::ffi::{CStr, CString};
 use std::fmt::Write;
 use std::rc::Rc;
 
-use clutch_fmu::instance::lifecycle::Function;
+use clutch_fmu::instance::lifecycle::{Function, Interface};
 use clutch_fmu::instance::{Component, Outcome};
 use clutch_fmu::logging::{Logger, Sink};
 use clutch_fmu::models::Registered;
@@ -48,7 +48,10 @@ impl Run {
         // A modelIdentifier is a C name: it holds no NUL.
         let name = CString::new(format!("{id} reference")).unwrap_or_default();
         // Logging off: only errors and warnings reach the sink.
-        let fmu = model.instantiate(Logger::new(Some(sink), name, false));
+        let fmu = model.instantiate(
+            Interface::CoSimulation,
+            Logger::new(Some(sink), name, false),
+        );
         Run { id, fmu, messages }
     }
 
