@@ -10,7 +10,7 @@ use std::ffi::CString;
 use std::ptr;
 
 use clutch_fmu::fmi::api::*;
-use clutch_fmu::instance::lifecycle::Function;
+use clutch_fmu::instance::lifecycle::{Function, Interface};
 use clutch_fmu::instance::{Component, Instance, Model};
 use clutch_fmu::logging::Logger;
 use clutch_fmu::models::cone::Cone;
@@ -73,7 +73,7 @@ fn allocations_in_steps(instance: &mut dyn Component, steps: usize) -> usize {
 fn every_registered_model_steps_without_allocating_in_its_default_configuration() {
     for m in MODELS {
         let log = Logger::new(None, c"no-alloc".into(), false);
-        let mut instance = m.instantiate(log);
+        let mut instance = m.instantiate(Interface::CoSimulation, log);
         let n = allocations_in_steps(&mut *instance, 300);
         assert_eq!(n, 0, "{}: {n} allocations in 300 steps", m.identifier());
     }

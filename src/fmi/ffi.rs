@@ -305,6 +305,7 @@ mod tests {
     use fmi_sys::fmi2::*;
 
     use super::*;
+    use crate::logging::Logger;
     use crate::fmi::api;
     use crate::instance::{Instance, Model};
     use crate::models::cone::Cone;

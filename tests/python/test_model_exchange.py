@@ -1,0 +1,168 @@
+"""fmu/Cone.fmu in Model Exchange: fmpy's solvers integrate the Cone's states, and the clutch
+decides its mode at the events its indicators signal (README "Model Exchange").
+
+Expected values are the closed forms of docs/design/cone.md (conftest.cone_lock) and, where the
+motion has none (friction tables, thermal mass, viscous drag), the Co-Simulation result of the same
+run, whose own accuracy the other test modules prove.
+
+Tolerances
+----------
+CVode (BDF with root finding) at relative tolerance 1e-10: its error on the speeds and energies is
+of the order of the tolerance times their size; 1e-7 relative leaves a margin of 1000. Its roots
+are located to about 100 ulp of the time: event times agree to 1e-9 s.
+fmpy's Euler solver at step h (output interval h, as fmpy steps Euler from one output point to
+the next): with constant torques the accelerations are constant within a mode, so Euler's speeds
+are exact (linear in t) and the lock, found at the first step end past the slip's zero crossing,
+merges the speeds with the angular momentum kept: the merged speed is exact to round-off. The
+lock time is found within one step. E_loss, the integral of a dissipated power that falls
+linearly while slipping, is a left Riemann sum: too large by h/2 times the power's fall, at most
+h P(0) / 2, plus at most one step's power where the step ends past the crossing: within h P(0).
+"""
+
+import math
+
+import fmpy
+import numpy as np
+import pytest
+
+from conftest import cone_lock, fmu_defaults
+
+OUTPUTS = ["w_B", "w_F", "w", "E_loss", "T", "tau", "mode", "locked", "P_loss", "der(w_B)",
+           "der(E_loss)"]
+FIXED, VELOCITY, TEMPERATURE, TEMPERATURE_VELOCITY = 1, 2, 3, 4  # FrictionModel
+CONSERVING_PORT = 2  # ShiftLinkageModel
+
+
+def simulate_me(fmu, solver, start_values=None, **options):
+    return fmpy.simulate_fmu(str(fmu), fmi_type="ModelExchange", solver=solver,
+                             start_values=start_values or {}, output=OUTPUTS, **options)
+
+
+def lock_row(r):
+    """Index of the first locked row."""
+    k = int(np.argmax(r["locked"]))
+    assert r["locked"][k], "the clutch locks"
+    return k
+
+
+def test_the_default_engagement_with_cvode_matches_the_closed_form(cone_fmu_path):
+    closed = cone_lock(fmu_defaults(cone_fmu_path))
+    r = simulate_me(cone_fmu_path, "CVode", relative_tolerance=1e-10, output_interval=1e-3)
+    k = lock_row(r)
+    # With record_events, fmpy records the state at the located root (before the event), then
+    # the state after it at the same time.
+    t_event = r["time"][k - 1]
+    assert abs(t_event - closed["t_slip"]) < 1e-9, (t_event, closed["t_slip"])
+    assert r["time"][k] == t_event, "the row after the event is at the event time"
+    for name in ("w_B", "w_F"):
+        assert np.allclose(r[name][k:], closed["w_lock"], rtol=1e-7, atol=0), name
+    assert math.isclose(r["E_loss"][-1], closed["E_loss"], rel_tol=1e-7)
+    # Locked: no slip, no acceleration without external torque, no dissipation.
+    assert np.all(r["w"][k:] == 0.0) and np.all(r["der(w_B)"][k:] == 0.0)
+    assert np.all(r["mode"][:k] == -1) and np.all(r["mode"][k:] == 0)
+    assert math.isclose(r["time"][-1], 0.4, abs_tol=1e-12)
+
+
+@pytest.mark.parametrize("h", [1e-4, 1e-5])
+def test_the_default_engagement_with_euler_matches_the_closed_form(cone_fmu_path, h):
+    closed = cone_lock(fmu_defaults(cone_fmu_path))
+    r = simulate_me(cone_fmu_path, "Euler", step_size=h, output_interval=h, record_events=False)
+    k = lock_row(r)
+    assert r["time"][k - 1] < closed["t_slip"] <= r["time"][k] + 1e-12, (r["time"][k], closed)
+    w0 = fmu_defaults(cone_fmu_path)["w_B_start"]
+    for name in ("w_B", "w_F"):
+        assert np.allclose(r[name][k:], closed["w_lock"], rtol=0, atol=1e-12 * w0), name
+    p0 = r["P_loss"][0]
+    assert p0 > 900, "the engagement dissipates about 1 kW at first"
+    assert abs(r["E_loss"][-1] - closed["E_loss"]) <= h * p0, (r["E_loss"][-1], closed["E_loss"])
+    # The speeds are exact while slipping too: linear in t at the closed form's accelerations.
+    tau_k = closed["tau_K"]
+    j_b = fmu_defaults(cone_fmu_path)["J_B"]
+    slipping = r["time"][:k]
+    assert np.allclose(r["w_B"][:k], w0 - tau_k / j_b * slipping, rtol=0, atol=1e-9 * w0)
+
+
+# Runs in every friction model with constant inputs, which slip and lock: F1's unit radius
+# (tau = mu N), external torques, viscous drag and heat flow.
+UNIT_RADIUS = dict(alpha=math.pi / 2, d_i=0.0, d_o=3.0)
+BASE = dict(UNIT_RADIUS, J_B=0.05, J_F=0.2, w_B_start=100.0, w_F_start=0.0, mu_kinetic=0.2,
+            mu_static=0.25, c_visc=0.05, thermal_mass=20.0)
+INPUTS = dict(tau_B=5.0, tau_F=-2.0, N=100.0, Q_H=100.0)
+TABLES = dict(n_w=3, n_T=3, interpolation_method=1, extrapolation_method=1)
+RUNS = {
+    "Fixed": dict(BASE, friction_model=FIXED),
+    "VelocityDependent": dict(BASE, **TABLES, friction_model=VELOCITY, mu_static=0.35),
+    "TemperatureDependent": dict(BASE, **TABLES, friction_model=TEMPERATURE),
+    "TemperatureVelocityDependent": dict(BASE, **TABLES, friction_model=TEMPERATURE_VELOCITY),
+}
+
+
+def constant_inputs(values):
+    names = ("tau_B", "tau_F", "N", "F_S", "Q_H")
+    table = np.zeros(2, dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
+    table["time"] = [0.0, 1.0]
+    for name in names:
+        table[name] = values.get(name, 0.0)
+    return table
+
+
+@pytest.mark.parametrize("name", RUNS)
+def test_model_exchange_matches_co_simulation_in_every_friction_model(cone_fmu_path, name):
+    params = RUNS[name]
+    table = constant_inputs(INPUTS)
+    common = dict(start_values=params, input=table, stop_time=1.0, output_interval=1e-3,
+                  relative_tolerance=1e-10, output=OUTPUTS)
+    cs = fmpy.simulate_fmu(str(cone_fmu_path), **common)
+    me = fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange", solver="CVode",
+                           record_events=False, **common)
+    assert np.array_equal(cs["time"], me["time"])
+    assert np.array_equal(cs["mode"], me["mode"]), name
+    assert len(set(cs["mode"])) >= 2, "the run changes mode"
+    for quantity in ("w_B", "w_F", "E_loss", "T"):
+        scale = max(1.0, np.max(np.abs(cs[quantity])))
+        err = np.max(np.abs(me[quantity] - cs[quantity]))
+        assert err <= 1e-7 * scale, f"{name}: {quantity} differs by {err:.3e} (scale {scale})"
+
+
+def test_a_locked_clutch_unlocks_under_a_rising_torque_at_the_closed_form_time(cone_fmu_path):
+    # Locked at 50 rad/s, tau_B rising linearly from 0 to 60 N.m over 1 s (fmpy interpolates the
+    # input table linearly wherever the solver evaluates), no tau_F: F needs
+    # J_F / (J_B + J_F) tau_B = 48 t N.m to stay locked, the static limit is mu_S N r_eff = 25 N.m,
+    # so the clutch unlocks at t = 25 / 48 s (F lags: Slipping-, mode -1).
+    params = dict(BASE, friction_model=FIXED, initial_state=2, w_B_start=50.0, w_F_start=50.0,
+                  c_visc=0.0)
+    table = constant_inputs(dict(N=100.0))
+    table["tau_B"] = [0.0, 60.0]
+    r = fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange", solver="CVode",
+                          start_values=params, input=table, stop_time=1.0, output_interval=1e-3,
+                          relative_tolerance=1e-10, output=OUTPUTS)
+    k = int(np.argmax(r["mode"] != 0))
+    assert r["mode"][k] == -1 and np.all(r["locked"][:k])
+    assert r["time"][k] == r["time"][k - 1], "the event's two rows"
+    assert abs(r["time"][k] - 25 / 48) < 1e-9, r["time"][k]
+    # (Only the event time has a closed form here: fmpy's CVode applies the inputs where it
+    # evaluates the event indicators, not in its right-hand side calls, so its speeds follow
+    # the ramp in steps. The locked clutch's indicators depend on the inputs alone.)
+    assert r["w_B"][k] > 50 and np.all(np.diff(r["w_B"]) >= 0)
+
+
+def test_the_shift_linkage_is_refused_in_model_exchange_with_a_message(cone_fmu_path):
+    log = []
+
+    def logger(_env, _instance, status, category, message):
+        log.append(message.decode())
+
+    with pytest.raises(Exception):
+        fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange",
+                          start_values=dict(shift_linkage_model=CONSERVING_PORT), logger=logger)
+    assert any("fmi2ExitInitializationMode: shift_linkage_model = ConservingPort is not "
+               "available in Model Exchange" in m for m in log), log
+
+
+def test_the_dog_offers_co_simulation_only(dog_fmu_path):
+    md = fmpy.read_model_description(str(dog_fmu_path))
+    assert md.modelExchange is None and md.coSimulation is not None
+    cone = fmpy.read_model_description(str(dog_fmu_path).replace("Dog", "Cone"))
+    assert cone.modelExchange is not None and cone.numberOfEventIndicators == 12
+    states = [d.variable.derivative.name for d in cone.derivatives]
+    assert states == ["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T"]
