@@ -8,7 +8,7 @@
 
 mod common;
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 use std::ptr;
 
 use clutch_fmu::instance::Model;
@@ -173,26 +173,31 @@ fn instantiate_rejects_a_null_guid() {
 }
 
 #[test]
-fn instantiate_rejects_model_exchange() {
-    let name = CString::new("api-model-exchange").unwrap();
+fn instantiate_offers_model_exchange_where_the_description_does() {
     let cb = callbacks(true);
-    let g = guid();
+    let dog = CString::new(clutch_fmu::models::find("Dog").unwrap().guid()).unwrap();
+    let cone = guid();
     // SAFETY: valid strings and callbacks.
-    let c = unsafe {
-        instantiate_raw(
-            name.as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            g.as_ptr(),
-            &*cb,
-            false,
-        )
+    let instantiate = |name: &CStr, fmu_type, g: &CStr| unsafe {
+        instantiate_raw(name.as_ptr(), fmu_type, g.as_ptr(), &*cb, false)
     };
-    assert!(c.is_null());
+    let me = fmi2Type_fmi2ModelExchange;
+    assert!(instantiate(c"api-me-dog", me, &dog).is_null());
     assert_error_logged(
-        "api-model-exchange",
+        "api-me-dog",
         "fmi2Instantiate",
-        "fmuType = 0 is not supported: this FMU implements Co-Simulation",
+        "fmuType = fmi2ModelExchange: Dog.fmu implements Co-Simulation only",
     );
+    assert!(instantiate(c"api-me-type", 7, &cone).is_null());
+    assert_error_logged(
+        "api-me-type",
+        "fmi2Instantiate",
+        "fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)",
+    );
+    let c = instantiate(c"api-me-cone", me, &cone);
+    assert!(!c.is_null());
+    // SAFETY: a live instance, not used afterwards.
+    unsafe { lib().fmi2FreeInstance(c) };
 }
 
 #[test]
@@ -986,16 +991,7 @@ fn a_null_logger_never_crashes() {
             )
             .is_null()
         );
-        assert!(
-            instantiate_raw(
-                c"api-nolog-2".as_ptr(),
-                fmi2Type_fmi2ModelExchange,
-                g.as_ptr(),
-                &*cb,
-                true
-            )
-            .is_null()
-        );
+        assert!(instantiate_raw(c"api-nolog-2".as_ptr(), 7, g.as_ptr(), &*cb, true).is_null());
         assert!(
             instantiate_raw(
                 ptr::null(),
@@ -1178,7 +1174,7 @@ fn a_mode_change_at_the_start_is_logged() {
 // Functions this FMU does not provide
 
 #[test]
-fn every_model_exchange_function_is_an_error_with_a_message() {
+fn every_model_exchange_function_is_refused_in_a_co_simulation_instance() {
     let fmu = instance_at("api-model-exchange-fns", At::StepComplete);
     let lib = lib();
     let c = fmu.c;
@@ -1226,7 +1222,7 @@ fn every_model_exchange_function_is_an_error_with_a_message() {
     };
     for (function, status) in results {
         assert_eq!(status, ERROR, "{function}");
-        fmu.assert_error(function, "this FMU implements Co-Simulation only");
+        fmu.assert_error(function, "illegal call in state StepComplete");
     }
     // The instance is unharmed.
     assert_eq!(fmu.do_step(0.0, 1e-3), OK);

@@ -849,7 +849,9 @@ unsafe fn invoke(
 /// The expected status of `f` (with status kind `kind`) in `st`, and what its message says.
 fn expectation(f: Fun, kind: fmi2StatusKind, st: St) -> (fmi2Status, String) {
     let Some(allowed) = allowed_by_standard(&f.name(), st) else {
-        return (ERROR, "this FMU implements Co-Simulation only".into());
+        // A Model Exchange function: its table is not this one, and a Co-Simulation instance is
+        // never in one of its states.
+        return (ERROR, format!("illegal call in state {st:?}"));
     };
     if !allowed {
         return (ERROR, format!("illegal call in state {st:?}"));
@@ -1322,7 +1324,7 @@ fn null_and_bad_arguments_for_every_pointer_argument() {
                     )
                 },
             );
-            let me = "this FMU implements Co-Simulation only";
+            let me = "illegal call in state";
             case("fmi2SetContinuousStates", ERROR, me, &|| unsafe {
                 lib.fmi2SetContinuousStates(c, ptr::null(), n)
             });
@@ -1339,7 +1341,7 @@ fn null_and_bad_arguments_for_every_pointer_argument() {
                 lib.fmi2GetNominalsOfContinuousStates(c, ptr::null_mut(), n)
             });
         }
-        let me = "this FMU implements Co-Simulation only";
+        let me = "illegal call in state";
         case("fmi2NewDiscreteStates", ERROR, me, &|| unsafe {
             lib.fmi2NewDiscreteStates(c, ptr::null_mut())
         });

@@ -1213,7 +1213,8 @@ mod tests {
             m.variables()
                 .into_iter()
                 .filter(|v| {
-                    v.meta.causality != Causality::Output && v.meta.kind.base_type() == base
+                    matches!(v.meta.causality, Causality::Parameter | Causality::Input)
+                        && v.meta.kind.base_type() == base
                 })
                 .map(|v| v.value_reference)
                 .collect()

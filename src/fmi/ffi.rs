@@ -305,9 +305,9 @@ mod tests {
     use fmi_sys::fmi2::*;
 
     use super::*;
-    use crate::logging::Logger;
     use crate::fmi::api;
     use crate::instance::{Instance, Model};
+    use crate::logging::Logger;
     use crate::models::cone::Cone;
     use crate::models::panicky::{Panicky, TRIGGER};
 

@@ -133,8 +133,11 @@ const SETTABLE: States = states(&[
     ContinuousTimeMode,
 ]);
 const AFTER_STEP: States = states(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
-/// Model Exchange states in which a model exists, and the states after them.
-const ME_RUNNING: States = states(&[EventMode, ContinuousTimeMode, Terminated, Error]);
+/// The Model Exchange states, in which a model exists. (The standard also allows reading
+/// states, derivatives and indicators after termination and in Error; here they are read in
+/// the two modes only, as Terminated and Error are shared with Co-Simulation and Error may
+/// have no model.)
+const ME_RUNNING: States = states(&[EventMode, ContinuousTimeMode]);
 
 /// The FMI functions that act on an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

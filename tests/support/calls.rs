@@ -740,15 +740,30 @@ impl<'a> Interpreter<'a> {
                 true,
             ),
         };
+        // Model Exchange instances are not modelled here (yet): fmi2ModelExchange is asked of
+        // a model that offers Co-Simulation only, which refuses it.
         let (fmu_type, type_valid) = match self.bytes.u8() % 16 {
             0 => (fmi2Type_fmi2ModelExchange, false),
             1 => {
                 let t = self.bytes.u32();
+                let t = if t == fmi2Type_fmi2ModelExchange {
+                    t + 2
+                } else {
+                    t
+                };
                 (t, t == fmi2Type_fmi2CoSimulation)
             }
             _ => (fmi2Type_fmi2CoSimulation, true),
         };
-        let which = Which(self.bytes.below(MODELS.len()));
+        let which = match fmu_type == fmi2Type_fmi2ModelExchange {
+            true => Which(
+                MODELS
+                    .iter()
+                    .position(|m| !m.offers_exchange())
+                    .expect("a model without Model Exchange"),
+            ),
+            false => Which(self.bytes.below(MODELS.len())),
+        };
         let (guid, guid_valid): (Option<CString>, bool) = match self.bytes.u8() % 16 {
             0 => (None, false),
             1 => (Some(CString::default()), false),

@@ -315,6 +315,15 @@ pub fn page(
          elements beyond the length are ignored.</p>\n",
     );
     table(&mut out, &by(Causality::Parameter), true);
+    let derivatives = by(Causality::Local);
+    if !derivatives.is_empty() {
+        out.push_str(
+            "<h2>State derivatives</h2>\n<p>Local variables: the time derivatives of the \
+             continuous states that a Model Exchange importer integrates, readable in both \
+             interfaces.</p>\n",
+        );
+        table(&mut out, &derivatives, false);
+    }
     out.push_str("</body>\n</html>\n");
     Ok(out)
 }
