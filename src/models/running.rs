@@ -179,8 +179,13 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         let g = self.sys.indicators(self.t, &self.x);
         for (i, z) in z.iter_mut().enumerate() {
             *z = match g.values[..g.len].get(i) {
-                Some(&g) if g == 0.0 => f64::MIN_POSITIVE,
-                Some(&g) => g,
+                Some(&g) => {
+                    if g == 0.0 {
+                        f64::MIN_POSITIVE
+                    } else {
+                        g
+                    }
+                }
                 None => 1.0,
             };
         }
