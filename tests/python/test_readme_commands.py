@@ -136,8 +136,21 @@ def check_cone_no_stop(r, _command):
     assert f"X = {r['X'][-1] * 1e3:.0f} mm at 0.1 s" in README.read_text()
 
 
+def check_cone_model_exchange(r, _command):
+    """The default engagement in Model Exchange with CVode at rtol 1e-10: the located root at the
+    closed form's lock time (to 1e-9 s: about 100 ulp of CVode's root location), the energy
+    to 1e-7 relative (tests/python/test_model_exchange.py, "Tolerances")."""
+    closed = cone_lock(fmu_defaults(CONE_FMU))
+    k = int(np.argmax(r["locked"]))
+    assert r["locked"][k] and abs(r["time"][k] - closed["t_slip"]) < 1e-9, r["time"][k]
+    assert f"locks at {closed['t_slip']:.8f} s" in README.read_text()
+    assert r["E_loss"][-1] == pytest.approx(closed["E_loss"], rel=1e-7)
+    assert f"E_loss {closed['E_loss']:.4f} J" in README.read_text()
+
+
 CHECKS = {
     "out/cone.csv": check_cone_default,
+    "out/cone_me.csv": check_cone_model_exchange,
     "out/cone_N300.csv": check_cone_n300,
     "out/cone_torques.csv": check_cone_torques,
     "out/cone_table.csv": check_cone_table,
