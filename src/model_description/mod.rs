@@ -165,6 +165,13 @@ fn document<V: Default + 'static>(
             .collect(),
     };
 
+    let capabilities = xml::Capabilities {
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    };
     xml::Document {
         fmi_version: "2.0",
         model_name: info.name,
@@ -183,11 +190,7 @@ fn document<V: Default + 'static>(
             model_identifier: info.identifier,
             needs_execution_tool: false,
             completed_integrator_step_not_needed: true,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            capabilities,
         }),
         co_simulation: xml::CoSimulation {
             model_identifier: info.identifier,
@@ -196,11 +199,7 @@ fn document<V: Default + 'static>(
             can_interpolate_inputs: false,
             max_output_derivative_order: 0,
             can_run_asynchronuously: false,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            capabilities,
         },
         unit_definitions: xml::UnitDefinitions {
             units: units.iter().map(|u| xml::Unit::from(*u)).collect(),

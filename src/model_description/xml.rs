@@ -59,14 +59,9 @@ pub struct Document {
     pub model_structure: ModelStructure,
 }
 
-#[derive(Serialize)]
-pub struct ModelExchange {
-    #[serde(rename = "@modelIdentifier")]
-    pub model_identifier: &'static str,
-    #[serde(rename = "@needsExecutionTool")]
-    pub needs_execution_tool: bool,
-    #[serde(rename = "@completedIntegratorStepNotNeeded")]
-    pub completed_integrator_step_not_needed: bool,
+/// The capability flags `<ModelExchange>` and `<CoSimulation>` share.
+#[derive(Serialize, Clone, Copy)]
+pub struct Capabilities {
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     pub can_be_instantiated_only_once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -77,6 +72,18 @@ pub struct ModelExchange {
     pub can_serialize_fmu_state: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     pub provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+pub struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: &'static str,
+    #[serde(rename = "@needsExecutionTool")]
+    pub needs_execution_tool: bool,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    pub completed_integrator_step_not_needed: bool,
+    #[serde(flatten)]
+    pub capabilities: Capabilities,
 }
 
 #[derive(Serialize)]
@@ -94,16 +101,8 @@ pub struct CoSimulation {
     /// Spelled as in the FMI 2.0 schema.
     #[serde(rename = "@canRunAsynchronuously")]
     pub can_run_asynchronuously: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    pub can_be_instantiated_only_once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    pub can_not_use_memory_management_functions: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    pub can_get_and_set_fmu_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    pub can_serialize_fmu_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    pub provides_directional_derivative: bool,
+    #[serde(flatten)]
+    pub capabilities: Capabilities,
 }
 
 #[derive(Serialize)]
