@@ -172,9 +172,10 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         dx.copy_from_slice(&d);
     }
 
-    /// Ours hold while non-negative and signal an event once negative ([`Hybrid`]); FMI's
-    /// domains are `> 0` and `<= 0`, so an indicator at exactly zero, which still holds, is
-    /// reported as the smallest positive number: the domain changes exactly when ours does.
+    /// Ours hold while non-negative and signal an event once negative
+    /// ([`crate::integrator::Hybrid`]); FMI's domains are `> 0` and `<= 0`, so an indicator at
+    /// exactly zero, which still holds, is reported as the smallest positive number: the
+    /// domain changes exactly when ours does.
     fn indicators(&self, z: &mut [f64]) {
         let g = self.sys.indicators(self.t, &self.x);
         for (i, z) in z.iter_mut().enumerate() {
