@@ -457,7 +457,7 @@ impl<M: Model> Instance<M> {
             self.preview_for(function)?;
         }
         if self.exchanging() && reads_outputs {
-            self.refresh_outputs();
+            self.refresh_outputs(function)?;
         }
         Ok(Status::Ok)
     }
@@ -469,15 +469,17 @@ impl<M: Model> Instance<M> {
         matches!(self.state, State::EventMode | State::ContinuousTimeMode)
     }
 
-    /// The outputs at the time, states and inputs the importer has set (Model Exchange).
+    /// The outputs at the time, states and inputs the importer has set (Model Exchange), for
+    /// getter `function`; refused while an input is not finite.
     #[inline(never)]
-    fn refresh_outputs(&mut self) {
+    fn refresh_outputs(&mut self, function: Function) -> Outcome {
+        self.exchange_now(function)?;
         let model = self
             .model
-            .as_mut()
+            .as_ref()
             .expect("a model exists in a Model Exchange mode");
-        exchange_of(model).take_inputs(&self.vars);
         model.write_outputs(&mut self.vars);
+        Ok(Status::Ok)
     }
 
     /// The checks and the model of a Model Exchange call that evaluates the model: the
@@ -940,27 +942,27 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn get_continuous(&mut self, function: Function, out: &mut [f64]) -> Outcome {
-        let model = self
-            .model
-            .as_mut()
-            .expect("a model exists in a Model Exchange mode");
-        let nx = exchange_of(model).states().len();
-        let nz = M::description()
+        let (nx, nz) = M::description()
             .info
             .exchange
-            .map_or(0, |e| e.event_indicators);
+            .map_or((0, 0), |e| (e.states.len(), e.event_indicators));
         match function {
             Function::GetEventIndicators => {
                 self.count(function, "ni", out.len(), nz, "event indicators")?
             }
             _ => self.count(function, "nx", out.len(), nx, "continuous states")?,
         };
-        let exchange = self.exchange_now(function)?;
+        // States and nominals are what was set and what the parameters give; derivatives and
+        // indicators are evaluated with the inputs, which must be finite then.
+        let model = self
+            .model
+            .as_mut()
+            .expect("a model exists in a Model Exchange mode");
         match function {
-            Function::GetContinuousStates => out.copy_from_slice(exchange.states()),
-            Function::GetDerivatives => exchange.derivatives(out),
-            Function::GetEventIndicators => exchange.indicators(out),
-            Function::GetNominalsOfContinuousStates => exchange.nominals(out),
+            Function::GetContinuousStates => out.copy_from_slice(exchange_of(model).states()),
+            Function::GetNominalsOfContinuousStates => exchange_of(model).nominals(out),
+            Function::GetDerivatives => self.exchange_now(function)?.derivatives(out),
+            Function::GetEventIndicators => self.exchange_now(function)?.indicators(out),
             _ => unreachable!("{} reads no continuous-time quantity", function.name()),
         }
         Ok(Status::Ok)

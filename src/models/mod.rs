@@ -14,7 +14,7 @@ use std::marker::PhantomData;
 use crate::instance::lifecycle::Interface;
 use crate::instance::{Component, Instance, Model};
 use crate::logging::Logger;
-use crate::model_description::DefaultExperiment;
+use crate::model_description::{DefaultExperiment, ExchangeInfo};
 use crate::variables::ScalarVariable;
 use dog::Dog;
 
@@ -38,8 +38,8 @@ pub trait Registered: Sync {
     fn variables(&self) -> Vec<ScalarVariable<'static>>;
     /// The name of the scalar variable `vr` (`None` if there is none).
     fn variable_name(&self, vr: u32) -> Option<String>;
-    /// Whether its description offers Model Exchange beside Co-Simulation.
-    fn offers_exchange(&self) -> bool;
+    /// What its description states for Model Exchange, if it offers it beside Co-Simulation.
+    fn exchange(&self) -> Option<ExchangeInfo>;
     /// A new instance for `interface` (`fmi2Instantiate` after its checks).
     fn instantiate(&self, interface: Interface, log: Logger) -> Box<dyn Component>;
 
@@ -73,8 +73,8 @@ impl<M: Model> Registered for Entry<M> {
     fn variable_name(&self, vr: u32) -> Option<String> {
         M::description().table.name(vr)
     }
-    fn offers_exchange(&self) -> bool {
-        M::description().info.exchange.is_some()
+    fn exchange(&self) -> Option<ExchangeInfo> {
+        M::description().info.exchange
     }
     fn instantiate(&self, interface: Interface, log: Logger) -> Box<dyn Component> {
         Box::new(Instance::<M>::for_interface(log, interface))
@@ -113,7 +113,7 @@ pub fn instantiate(
     log: Logger,
 ) -> Result<Box<dyn Component>, String> {
     match MODELS.iter().find(|m| m.guid() == guid) {
-        Some(model) if interface == Interface::ModelExchange && !model.offers_exchange() => {
+        Some(model) if interface == Interface::ModelExchange && model.exchange().is_none() => {
             Err(format!(
                 "fmuType = fmi2ModelExchange: {}.fmu implements Co-Simulation only (its \
                  modelDescription.xml has no <ModelExchange>); use fmi2CoSimulation",

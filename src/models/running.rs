@@ -152,8 +152,13 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         self.hold(S::inputs(v));
     }
 
+    /// The importer's solver may go back in time (a rejected step, a root search); the
+    /// linkage's trajectory, which Model Exchange does not follow (the configurations that
+    /// have one are refused), restarts where it is, so that it never starts after the time.
     fn set_time(&mut self, t: f64) {
+        let x_e = self.sys.x_e(self.t);
         self.t = t;
+        self.sys.restart_linkage(t, x_e);
         self.settled = None;
     }
 

@@ -13,8 +13,13 @@
 //! - no function returns `fmi2Fatal` (nothing an importer passes may provoke a panic inside
 //!   the FMU) or `fmi2Pending` (steps are synchronous), and every status is an `fmi2Status`;
 //! - `fmi2Instantiate` succeeds exactly when the name is a non-empty UTF-8 string, the type is
-//!   co-simulation, the GUID is one of the registered models' (`clutch_fmu::models::MODELS`)
-//!   and the callback structure is given;
+//!   co-simulation (or model exchange for a model whose description offers it), the GUID is
+//!   one of the registered models' (`clutch_fmu::models::MODELS`) and the callback structure
+//!   is given;
+//! - a Model Exchange function succeeds only on a Model Exchange instance; on one, a run of
+//!   explicit Euler steps (the host's loop: states, derivatives, time, states, indicators, an
+//!   event at a sign change) goes through with every call succeeding while the states stay
+//!   finite, once the instance is in Continuous-Time Mode;
 //! - a successful `fmi2DoStep` had a finite `t` and a positive finite `H`; afterwards
 //!   `fmi2GetRealStatus(fmi2LastSuccessfulTime)` is exactly `t + H`, and every output reads
 //!   back with `fmi2OK`, the Real ones finite;
@@ -278,7 +283,7 @@ impl Info {
                     info.outputs[i].push(var.vr);
                 }
             }
-            if var.causality != Causality::Output {
+            if matches!(var.causality, Causality::Parameter | Causality::Input) {
                 info.settable.push(var.vr);
             }
             if var.causality == Causality::Parameter && base != BaseType::Real {
@@ -498,6 +503,8 @@ fn communication_point(b: &mut Bytes, now: f64) -> f64 {
 struct Live {
     c: fmi2Component,
     which: Which,
+    /// Made for Model Exchange.
+    exchange: bool,
     /// The stop time as set by `fmi2SetupExperiment` (`Some(None)`: none), `None` when not
     /// known (after `fmi2SetFMUstate`).
     stop: Option<Option<f64>>,
@@ -740,30 +747,15 @@ impl<'a> Interpreter<'a> {
                 true,
             ),
         };
-        // Model Exchange instances are not modelled here (yet): fmi2ModelExchange is asked of
-        // a model that offers Co-Simulation only, which refuses it.
-        let (fmu_type, type_valid) = match self.bytes.u8() % 16 {
-            0 => (fmi2Type_fmi2ModelExchange, false),
-            1 => {
-                let t = self.bytes.u32();
-                let t = if t == fmi2Type_fmi2ModelExchange {
-                    t + 2
-                } else {
-                    t
-                };
-                (t, t == fmi2Type_fmi2CoSimulation)
-            }
-            _ => (fmi2Type_fmi2CoSimulation, true),
+        let fmu_type = match self.bytes.u8() % 16 {
+            0 | 12..=15 => fmi2Type_fmi2ModelExchange,
+            1 => self.bytes.u32(),
+            _ => fmi2Type_fmi2CoSimulation,
         };
-        let which = match fmu_type == fmi2Type_fmi2ModelExchange {
-            true => Which(
-                MODELS
-                    .iter()
-                    .position(|m| !m.offers_exchange())
-                    .expect("a model without Model Exchange"),
-            ),
-            false => Which(self.bytes.below(MODELS.len())),
-        };
+        let which = Which(self.bytes.below(MODELS.len()));
+        let exchange = fmu_type == fmi2Type_fmi2ModelExchange;
+        let type_valid = fmu_type == fmi2Type_fmi2CoSimulation
+            || (exchange && which.model().exchange().is_some());
         let (guid, guid_valid): (Option<CString>, bool) = match self.bytes.u8() % 16 {
             0 => (None, false),
             1 => (Some(CString::default()), false),
@@ -844,6 +836,7 @@ impl<'a> Interpreter<'a> {
             self.live[slot] = Some(Live {
                 c,
                 which,
+                exchange,
                 stop: Some(None),
                 _callbacks: callbacks,
             });
@@ -1172,7 +1165,8 @@ impl<'a> Interpreter<'a> {
         which.model().variable_name(vr).unwrap_or_default()
     }
 
-    /// Up to 16 steps at the right communication points, with input changes between some.
+    /// Up to 16 steps at the right communication points, with input changes between some (a
+    /// Model Exchange instance: up to 16 steps of the host's loop, [`Self::exchange_steps`]).
     fn run_steps(&mut self) {
         let (c, slot) = self.pick();
         let which = self.which(slot);
@@ -1182,6 +1176,10 @@ impl<'a> Interpreter<'a> {
             1 => 0.01,
             _ => 1e-3,
         };
+        if self.live_mut(slot).is_some_and(|l| l.exchange) {
+            self.exchange_steps(c, slot, n, h);
+            return;
+        }
         for _ in 0..n {
             if self.bytes.below(4) == 0 {
                 let m = info(which.unwrap_or(Which::FIRST));
@@ -1195,6 +1193,117 @@ impl<'a> Interpreter<'a> {
                 return;
             }
         }
+    }
+
+    /// A host's Model Exchange loop: into Event Mode, the event update, into Continuous-Time
+    /// Mode, then `n` explicit Euler steps of `h` (states, derivatives, time, states set,
+    /// indicators), with an event update where an indicator changed its domain, and input
+    /// changes between some. Nothing here may fail once the instance is in Continuous-Time
+    /// Mode, but an evaluation with a non-finite input (refused with a message) and an event
+    /// update that fails (a table with extrapolation Error left), which end the loop.
+    fn exchange_steps(&mut self, c: fmi2Component, slot: Option<usize>, n: usize, h: f64) {
+        let which = self.which(slot).expect("a live instance");
+        let e = which
+            .model()
+            .exchange()
+            .expect("the model of a Model Exchange instance");
+        let (nx, nz) = (e.states.len(), e.event_indicators);
+        // SAFETY: a live instance.
+        let s = unsafe { api::fmi2EnterEventMode(c) };
+        if !succeeded(self.check("fmi2EnterEventMode", s)) || !self.event_update(c) {
+            return; // not initialized, terminated, or the update failed
+        }
+        let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+        let (mut z, mut z_old) = (vec![0.0; nz], vec![0.0; nz]);
+        // SAFETY: a live instance, arrays of the lengths passed.
+        let s = unsafe { api::fmi2GetEventIndicators(c, z_old.as_mut_ptr(), nz) };
+        if self.check("fmi2GetEventIndicators", s) != OK {
+            return; // a non-finite input
+        }
+        let mut t = 0.0;
+        for _ in 0..n {
+            if self.bytes.below(4) == 0 {
+                let m = info(which);
+                let vr = m.settable[self.bytes.index(m.settable.len())];
+                self.set_one(c, slot, vr);
+            }
+            // SAFETY: as above.
+            let s = unsafe { api::fmi2GetContinuousStates(c, x.as_mut_ptr(), nx) };
+            assert_eq!(
+                self.check("fmi2GetContinuousStates", s),
+                OK,
+                "in Continuous-Time Mode"
+            );
+            // SAFETY: as above.
+            let s = unsafe { api::fmi2GetDerivatives(c, dx.as_mut_ptr(), nx) };
+            if self.check("fmi2GetDerivatives", s) != OK {
+                return; // a non-finite input (or a parameter set just now that is refused)
+            }
+            for (x, dx) in x.iter_mut().zip(&dx) {
+                *x += h * dx;
+            }
+            t += h;
+            // SAFETY: a live instance.
+            let s = unsafe { api::fmi2SetTime(c, t) };
+            assert_eq!(self.check("fmi2SetTime", s), OK, "fmi2SetTime({t:e})");
+            // SAFETY: as above.
+            let s = unsafe { api::fmi2SetContinuousStates(c, x.as_ptr(), nx) };
+            let finite = x.iter().all(|v| v.is_finite());
+            let status = self.check("fmi2SetContinuousStates", s);
+            assert_eq!(status == OK, finite, "fmi2SetContinuousStates({x:?})");
+            if !finite {
+                return;
+            }
+            let mut back = vec![f64::NAN; nx];
+            // SAFETY: as above.
+            let s = unsafe { api::fmi2GetContinuousStates(c, back.as_mut_ptr(), nx) };
+            assert_eq!(self.check("fmi2GetContinuousStates", s), OK);
+            assert_eq!(back, x, "the states read back as set");
+            // SAFETY: as above.
+            let s = unsafe { api::fmi2GetEventIndicators(c, z.as_mut_ptr(), nz) };
+            if self.check("fmi2GetEventIndicators", s) != OK {
+                return;
+            }
+            let event = z
+                .iter()
+                .zip(&z_old)
+                .any(|(z, z0)| (*z > 0.0) != (*z0 > 0.0));
+            if event {
+                // SAFETY: a live instance.
+                let s = unsafe { api::fmi2EnterEventMode(c) };
+                assert_eq!(self.check("fmi2EnterEventMode", s), OK);
+                if !self.event_update(c) {
+                    return;
+                }
+                // SAFETY: as above.
+                let s = unsafe { api::fmi2GetEventIndicators(c, z.as_mut_ptr(), nz) };
+                assert_eq!(
+                    self.check("fmi2GetEventIndicators", s),
+                    OK,
+                    "after an event"
+                );
+            }
+            std::mem::swap(&mut z, &mut z_old);
+        }
+    }
+
+    /// `fmi2NewDiscreteStates` in Event Mode, then into Continuous-Time Mode: whether it
+    /// succeeded (a failed update, which leaves the instance in Error, is `false`).
+    fn event_update(&mut self, c: fmi2Component) -> bool {
+        let mut info = fmi2EventInfo::default();
+        // SAFETY: a live instance, a writable structure.
+        let s = unsafe { api::fmi2NewDiscreteStates(c, &mut info) };
+        if !succeeded(self.check("fmi2NewDiscreteStates", s)) {
+            return false;
+        }
+        assert_eq!(
+            info.newDiscreteStatesNeeded, 0,
+            "the event iteration runs to its end"
+        );
+        // SAFETY: a live instance.
+        let s = unsafe { api::fmi2EnterContinuousTimeMode(c) };
+        assert_eq!(self.check("fmi2EnterContinuousTimeMode", s), OK);
+        true
     }
 
     // -- variables ----------------------------------------------------------------------------
@@ -1684,7 +1793,7 @@ impl<'a> Interpreter<'a> {
 
     /// The Model Exchange functions: exported, always an error.
     fn model_exchange(&mut self) {
-        let (c, _) = self.pick();
+        let (c, slot) = self.pick();
         let (n, null) = self.length();
         let mut reals = vec![0.0; n];
         let p = mut_ptr_or_null(&mut reals, null);
@@ -1715,11 +1824,13 @@ impl<'a> Interpreter<'a> {
                 _ => api::fmi2GetNominalsOfContinuousStates(c, p, n),
             }
         };
-        assert_eq!(
-            self.check("Model Exchange function", s),
-            ERROR,
-            "a Model Exchange function of a co-simulation FMU"
-        );
+        let status = self.check("Model Exchange function", s);
+        if !self.live_mut(slot).is_some_and(|l| l.exchange) {
+            assert_eq!(
+                status, ERROR,
+                "a Model Exchange function of a Co-Simulation instance"
+            );
+        }
     }
 
     /// Directional and input/output derivatives: not provided, always an error.
@@ -1848,6 +1959,7 @@ impl<'a> Interpreter<'a> {
             self.live[0] = Some(Live {
                 c,
                 which: Which::FIRST,
+                exchange: false,
                 stop: Some(None),
                 _callbacks: callbacks,
             });
