@@ -119,25 +119,21 @@ impl States {
     const fn without(self, s: State) -> States {
         States(self.0 & !s.bit())
     }
+
+    const fn with(self, s: State) -> States {
+        States(self.0 | s.bit())
+    }
 }
 
 /// Every state but Fatal.
 const ALIVE: States = states(&ALL).without(Fatal);
 /// States in which variable values can be read.
 const READABLE: States = ALIVE.without(Instantiated);
-const SETTABLE: States = states(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    EventMode,
-    ContinuousTimeMode,
-]);
+const SETTABLE: States = states(&[Instantiated, InitializationMode, StepComplete, EventMode]);
 const AFTER_STEP: States = states(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
-/// The Model Exchange states, in which a model exists. (The standard also allows reading
-/// states, derivatives and indicators after termination and in Error; here they are read in
-/// the two modes only, as Terminated and Error are shared with Co-Simulation and Error may
-/// have no model.)
-const ME_RUNNING: States = states(&[EventMode, ContinuousTimeMode]);
+/// The two Model Exchange modes and the states after them (shared with Co-Simulation, whose
+/// instances the Model Exchange functions refuse there: `Instance::get_continuous`).
+const ME_AFTER_INIT: States = states(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 
 /// The FMI functions that act on an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -230,6 +226,39 @@ impl Function {
         }
     }
 
+    /// The interface the function belongs to, if it belongs to one only: it is an illegal
+    /// call on an instance of the other, in a state they share too.
+    pub fn interface(self) -> Option<Interface> {
+        match self {
+            Function::DoStep
+            | Function::CancelStep
+            | Function::GetStatus
+            | Function::GetRealStatus
+            | Function::GetIntegerStatus
+            | Function::GetBooleanStatus
+            | Function::GetStringStatus
+            | Function::SetRealInputDerivatives
+            | Function::GetRealOutputDerivatives => Some(Interface::CoSimulation),
+            Function::SetTime
+            | Function::SetContinuousStates
+            | Function::EnterEventMode
+            | Function::NewDiscreteStates
+            | Function::EnterContinuousTimeMode
+            | Function::CompletedIntegratorStep
+            | Function::GetDerivatives
+            | Function::GetEventIndicators
+            | Function::GetContinuousStates
+            | Function::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            _ => None,
+        }
+    }
+
+    /// Whether the function may be called in `state` of an instance for `interface`.
+    #[inline(always)]
+    pub fn allowed(self, state: State, interface: Interface) -> bool {
+        self.allowed_in().contains(state) && self.interface().is_none_or(|i| i == interface)
+    }
+
     /// The base type a getter or setter accesses.
     pub fn base_type(self) -> Option<BaseType> {
         match self {
@@ -258,8 +287,9 @@ impl Function {
             | Function::GetBoolean
             | Function::GetString
             | Function::GetDirectionalDerivative => READABLE,
-            Function::SetReal
-            | Function::SetInteger
+            // In Continuous-Time Mode only continuous (Real) inputs change.
+            Function::SetReal => SETTABLE.with(ContinuousTimeMode),
+            Function::SetInteger
             | Function::SetBoolean
             | Function::SetString
             | Function::SetRealInputDerivatives => SETTABLE,
@@ -284,10 +314,11 @@ impl Function {
             }
             Function::EnterEventMode => states(&[EventMode, ContinuousTimeMode]),
             Function::NewDiscreteStates | Function::EnterContinuousTimeMode => states(&[EventMode]),
-            Function::GetDerivatives
-            | Function::GetEventIndicators
-            | Function::GetContinuousStates
-            | Function::GetNominalsOfContinuousStates => ME_RUNNING,
+            Function::GetDerivatives => ME_AFTER_INIT,
+            Function::GetEventIndicators | Function::GetContinuousStates => {
+                ME_AFTER_INIT.with(InitializationMode)
+            }
+            Function::GetNominalsOfContinuousStates => ME_AFTER_INIT.with(Instantiated),
         }
     }
 }
@@ -328,6 +359,13 @@ mod tests {
         );
         assert!(allowed(Function::GetDerivatives, ContinuousTimeMode));
         assert!(!allowed(Function::GetDerivatives, Instantiated));
+        assert!(!allowed(Function::GetDerivatives, InitializationMode));
+        assert!(allowed(Function::GetEventIndicators, InitializationMode));
+        assert!(allowed(
+            Function::GetNominalsOfContinuousStates,
+            Instantiated
+        ));
+        assert!(allowed(Function::GetContinuousStates, Terminated));
         assert!(allowed(Function::SetReal, ContinuousTimeMode));
         assert!(allowed(Function::Terminate, ContinuousTimeMode));
         // The two interfaces' states stay apart: no Co-Simulation call in a Model Exchange

@@ -429,6 +429,20 @@ impl<M: Model> Instance<M> {
             );
             return Status::Fatal;
         }
+        if function.allowed_in().contains(self.state) {
+            let (mine, other) = match self.interface {
+                Interface::CoSimulation => ("a Co-Simulation", "fmi2ModelExchange"),
+                Interface::ModelExchange => ("a Model Exchange", "fmi2CoSimulation"),
+            };
+            return self.fail(
+                function,
+                &format!(
+                    "illegal call in state {} of {mine} instance; it needs an instance made \
+                     for fmuType = {other}",
+                    self.state
+                ),
+            );
+        }
         let allowed = function.allowed_in().list();
         let rule = if allowed.is_empty() {
             "it is allowed in no state: fmi2DoStep is synchronous, so no step is ever in \
@@ -598,6 +612,33 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// [`Component::get_continuous`] without a model: of the model that initialization would
+    /// start from the current values (out of line, as [`Instance::preview_outputs`]).
+    #[cold]
+    #[inline(never)]
+    fn preview_continuous(&mut self, function: Function, out: &mut [f64]) -> Outcome {
+        let preview = self
+            .check_inputs()
+            .and_then(|()| M::initialize(&self.vars, &self.experiment, &mut StepReport::default()));
+        let mut model = match preview {
+            Ok(model) if model.exchange_refused().is_none() => model,
+            Ok(model) => {
+                let why = model.exchange_refused().unwrap_or_default();
+                return Err(self.fail(function, &format!("cannot be computed: {why}")));
+            }
+            Err(m) => return Err(self.fail(function, &format!("cannot be computed yet: {m}"))),
+        };
+        let exchange = exchange_of(&mut model);
+        exchange.take_inputs(&self.vars);
+        match function {
+            Function::GetContinuousStates => out.copy_from_slice(exchange.states()),
+            Function::GetNominalsOfContinuousStates => exchange.nominals(out),
+            Function::GetDerivatives => exchange.derivatives(out),
+            _ => exchange.indicators(out),
+        }
+        Ok(Status::Ok)
+    }
+
     /// `Warning`, logged, when the chatter guard had to choose the mode in the last
     /// computation; `Ok` otherwise.
     #[inline(always)]
@@ -688,7 +729,7 @@ impl<M: Model> Component for Instance<M> {
 
     #[inline]
     fn enter(&mut self, function: Function) -> Result<(), Status> {
-        if function.allowed_in().contains(self.state) {
+        if function.allowed(self.state, self.interface) {
             return Ok(());
         }
         Err(self.refuse_call(function))
@@ -952,6 +993,11 @@ impl<M: Model> Component for Instance<M> {
             }
             _ => self.count(function, "nx", out.len(), nx, "continuous states")?,
         };
+        if self.model.is_none() {
+            // Before initialization (or after it failed): of the model the current values
+            // would start.
+            return self.preview_continuous(function, out);
+        }
         // States and nominals are what was set and what the parameters give; derivatives and
         // indicators are evaluated with the inputs, which must be finite then.
         let model = self
