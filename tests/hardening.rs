@@ -59,6 +59,8 @@ struct ModelInfo {
     int_parameter: u32,
     /// The first fixed Boolean parameter.
     bool_parameter: u32,
+    /// Continuous states and event indicators, for a model that offers Model Exchange.
+    exchange: Option<(usize, usize)>,
 }
 
 impl ModelInfo {
@@ -98,6 +100,9 @@ impl ModelInfo {
             }),
             int_parameter: first("fixed Integer parameter", &|s| fixed(s, BaseType::Integer)),
             bool_parameter: first("fixed Boolean parameter", &|s| fixed(s, BaseType::Boolean)),
+            exchange: model
+                .exchange()
+                .map(|e| (e.states.len(), e.event_indicators)),
             scalars,
         }
     }
@@ -159,8 +164,29 @@ impl Inst {
         Inst::try_at(cname, guid, None, with_logger, logging_on)
     }
 
+    /// A Model Exchange instance with a logger, debug logging off.
+    fn new_me(m: &ModelInfo, name: &str) -> Inst {
+        let cname = CString::new(name).expect("instance name without NUL");
+        let me = fmi2Type_fmi2ModelExchange;
+        Inst::try_typed(me, cname, &m.guid, None, true, false)
+            .unwrap_or_else(|| panic!("fmi2Instantiate({name}) failed: {:?}", messages(name)))
+    }
+
     /// `fmi2Instantiate` with a resource location (`None`: NULL).
     fn try_at(
+        cname: CString,
+        guid: &CStr,
+        location: Option<&CStr>,
+        with_logger: bool,
+        logging_on: bool,
+    ) -> Option<Inst> {
+        let cs = fmi2Type_fmi2CoSimulation;
+        Inst::try_typed(cs, cname, guid, location, with_logger, logging_on)
+    }
+
+    /// `fmi2Instantiate` for `fmu_type`.
+    fn try_typed(
+        fmu_type: fmi2Type,
         cname: CString,
         guid: &CStr,
         location: Option<&CStr>,
@@ -172,7 +198,7 @@ impl Inst {
         let c = unsafe {
             lib().fmi2Instantiate(
                 cname.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
+                fmu_type,
                 guid.as_ptr(),
                 location.map_or(ptr::null(), CStr::as_ptr),
                 &*cb,
@@ -343,7 +369,8 @@ impl Drop for Inst {
 
 /// The life-cycle states reachable through the C API (StepFailed and StepCanceled need a
 /// failing or asynchronous step, StepInProgress an asynchronous one, Fatal a caught panic;
-/// none of them can be reached with these FMUs).
+/// none of them can be reached with these FMUs); EventMode and ContinuousTimeMode are a Model
+/// Exchange instance's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum St {
     Instantiated,
@@ -351,6 +378,8 @@ enum St {
     StepComplete,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 const REACHABLE: [St; 5] = [
@@ -361,8 +390,18 @@ const REACHABLE: [St; 5] = [
     St::Error,
 ];
 
+/// The states of a Model Exchange instance reachable through the C API.
+const REACHABLE_ME: [St; 6] = [
+    St::Instantiated,
+    St::InitializationMode,
+    St::EventMode,
+    St::ContinuousTimeMode,
+    St::Terminated,
+    St::Error,
+];
+
 impl St {
-    /// The column of the standard's table.
+    /// The column of the standard's co-simulation table.
     fn column(self) -> usize {
         match self {
             St::Instantiated => 0,
@@ -370,7 +409,25 @@ impl St {
             St::StepComplete => 2,
             St::Terminated => 6,
             St::Error => 7,
+            St::EventMode | St::ContinuousTimeMode => unreachable!("a Model Exchange state"),
         }
+    }
+
+    /// The column of the standard's Model Exchange table.
+    fn me_column(self) -> usize {
+        match self {
+            St::Instantiated => 0,
+            St::InitializationMode => 1,
+            St::EventMode => 2,
+            St::ContinuousTimeMode => 3,
+            St::Terminated => 4,
+            St::Error => 5,
+            St::StepComplete => unreachable!("a Co-Simulation state"),
+        }
+    }
+
+    fn before_init(self) -> bool {
+        matches!(self, St::Instantiated | St::InitializationMode)
     }
 }
 
@@ -428,6 +485,66 @@ fn allowed_by_standard(function: &str, state: St) -> Option<bool> {
     match row[1 + state.column()] {
         "x" => Some(true),
         "." => Some(false),
+        other => panic!("{function}: cell {other:?}"),
+    }
+}
+
+/// FMI 2.0.x, section 3.2.3 (state machine of calling sequence), the table of the functions
+/// that may be called in each state of a Model Exchange FMU, transcribed from the standard
+/// independently of the FMU's own table (and cross-checked against the state masks of the
+/// Modelica Association's FMUs): `x` where allowed, `.` where not. In Continuous-Time Mode
+/// only continuous-time inputs may be set (`fmi2SetReal`). The Co-Simulation functions are
+/// allowed in none of these states.
+const STANDARD_ME_TABLE: &str = "
+function                          Inst Init Evnt Cont Term Err
+fmi2SetDebugLogging               x    x    x    x    x    x
+fmi2FreeInstance                  x    x    x    x    x    x
+fmi2SetupExperiment               x    .    .    .    .    .
+fmi2EnterInitializationMode       x    .    .    .    .    .
+fmi2ExitInitializationMode        .    x    .    .    .    .
+fmi2Terminate                     .    .    x    x    .    .
+fmi2Reset                         x    x    x    x    x    x
+fmi2GetReal                       .    x    x    x    x    x
+fmi2GetInteger                    .    x    x    x    x    x
+fmi2GetBoolean                    .    x    x    x    x    x
+fmi2GetString                     .    x    x    x    x    x
+fmi2SetReal                       x    x    x    x    .    .
+fmi2SetInteger                    x    x    x    .    .    .
+fmi2SetBoolean                    x    x    x    .    .    .
+fmi2SetString                     x    x    x    .    .    .
+fmi2GetFMUstate                   x    x    x    x    x    x
+fmi2SetFMUstate                   x    x    x    x    x    x
+fmi2FreeFMUstate                  x    x    x    x    x    x
+fmi2SerializedFMUstateSize        x    x    x    x    x    x
+fmi2SerializeFMUstate             x    x    x    x    x    x
+fmi2DeSerializeFMUstate           x    x    x    x    x    x
+fmi2GetDirectionalDerivative      .    x    x    x    x    x
+fmi2EnterEventMode                .    .    x    x    .    .
+fmi2NewDiscreteStates             .    .    x    .    .    .
+fmi2EnterContinuousTimeMode       .    .    x    .    .    .
+fmi2CompletedIntegratorStep       .    .    .    x    .    .
+fmi2SetTime                       .    .    x    x    .    .
+fmi2SetContinuousStates           .    .    .    x    .    .
+fmi2GetDerivatives                .    .    x    x    x    x
+fmi2GetEventIndicators            .    x    x    x    x    x
+fmi2GetContinuousStates           .    x    x    x    x    x
+fmi2GetNominalsOfContinuousStates x    .    x    x    x    x
+";
+
+/// Whether the standard allows `function` in `state` of a Model Exchange instance.
+fn allowed_by_me_standard(function: &str, state: St) -> bool {
+    let row = STANDARD_ME_TABLE
+        .lines()
+        .skip(2)
+        .map(|line| line.split_whitespace().collect::<Vec<_>>())
+        .find(|cells| cells.first() == Some(&function));
+    let Some(row) = row else {
+        return false; // a Co-Simulation function
+    };
+    assert_eq!(row.len(), 7, "{function}: a name and six columns");
+    match row[1 + state.me_column()] {
+        "x" => true,
+        "." => false,
         other => panic!("{function}: cell {other:?}"),
     }
 }
@@ -583,6 +700,17 @@ impl Donor {
         let inst = Inst::new(m, name);
         inst.init();
         assert_eq!(inst.step(0.0, H), OK);
+        Donor::of(inst)
+    }
+
+    /// A donor of Model Exchange states: initialized, in Event Mode.
+    fn new_me(m: &ModelInfo, name: &str) -> Donor {
+        let inst = Inst::new_me(m, name);
+        inst.init();
+        Donor::of(inst)
+    }
+
+    fn of(inst: Inst) -> Donor {
         let mut state: fmi2FMUstate = ptr::null_mut();
         let mut size = 0;
         // SAFETY: a live instance and writable out-arguments.
@@ -645,16 +773,53 @@ fn instance_in(m: &ModelInfo, name: &str, state: St) -> (Inst, f64) {
             }
         }
         St::Error => unreachable!("in_error"),
+        St::EventMode | St::ContinuousTimeMode => unreachable!("me_instance_in"),
     }
     (inst, t)
+}
+
+/// A Model Exchange instance of `m` in `state`, at time 0.
+fn me_instance_in(m: &ModelInfo, name: &str, state: St) -> Inst {
+    if state == St::Error {
+        return in_error_with(m, name, Inst::new_me);
+    }
+    let inst = Inst::new_me(m, name);
+    if state == St::Instantiated {
+        return inst;
+    }
+    assert_eq!(inst.setup(), OK);
+    assert_eq!(inst.enter(), OK);
+    if state == St::InitializationMode {
+        return inst;
+    }
+    assert_eq!(inst.exit(), OK, "{name}: {:?}", inst.texts());
+    match state {
+        St::EventMode => {}
+        St::ContinuousTimeMode => {
+            let mut info = fmi2EventInfo::default();
+            // SAFETY: a live instance, a writable structure.
+            unsafe {
+                assert_eq!(lib().fmi2NewDiscreteStates(inst.c(), &mut info), OK);
+                assert_eq!(lib().fmi2EnterContinuousTimeMode(inst.c()), OK);
+            }
+        }
+        St::Terminated => assert_eq!(inst.terminate(), OK),
+        other => unreachable!("{other:?}"),
+    }
+    inst
 }
 
 /// A fresh instance in the Error state: fmi2ExitInitializationMode refused an invalid
 /// parameter, the first Real parameter that it refuses as NaN (it checks the parameters the
 /// configuration uses, docs/design/interface.md "Both FMUs"; the first one is an inertia).
 fn in_error(m: &ModelInfo, name: &str) -> Inst {
+    in_error_with(m, name, Inst::new)
+}
+
+/// [`in_error`] with the instance made by `new`.
+fn in_error_with(m: &ModelInfo, name: &str, new: fn(&ModelInfo, &str) -> Inst) -> Inst {
     for p in m.real_parameters() {
-        let inst = Inst::new(m, name);
+        let inst = new(m, name);
         assert_eq!(inst.set(p.value_reference, Value::Real(f64::NAN)), OK);
         assert_eq!(inst.setup(), OK);
         assert_eq!(inst.enter(), OK);
@@ -685,8 +850,9 @@ unsafe fn invoke(
 ) -> Option<fmi2Status> {
     let lib = lib();
     let (input, output) = (m.input, m.output);
-    let before_init = matches!(st, St::Instantiated | St::InitializationMode);
-    let mut x = [0.0; 4];
+    let before_init = st.before_init();
+    let (nx, nz) = m.exchange.unwrap_or((0, 0));
+    let mut x = [0.0; 16];
     // SAFETY: the caller's contract; every buffer holds the length passed.
     let status = unsafe {
         match f {
@@ -799,12 +965,12 @@ unsafe fn invoke(
                 lib.fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate)
             }
             Fun::SetTime => lib.fmi2SetTime(c, t),
-            Fun::SetContinuousStates => lib.fmi2SetContinuousStates(c, x.as_ptr(), x.len()),
-            Fun::GetDerivatives => lib.fmi2GetDerivatives(c, x.as_mut_ptr(), x.len()),
-            Fun::GetEventIndicators => lib.fmi2GetEventIndicators(c, x.as_mut_ptr(), x.len()),
-            Fun::GetContinuousStates => lib.fmi2GetContinuousStates(c, x.as_mut_ptr(), x.len()),
+            Fun::SetContinuousStates => lib.fmi2SetContinuousStates(c, x.as_ptr(), nx),
+            Fun::GetDerivatives => lib.fmi2GetDerivatives(c, x.as_mut_ptr(), nx),
+            Fun::GetEventIndicators => lib.fmi2GetEventIndicators(c, x.as_mut_ptr(), nz),
+            Fun::GetContinuousStates => lib.fmi2GetContinuousStates(c, x.as_mut_ptr(), nx),
             Fun::GetNominalsOfContinuousStates => {
-                lib.fmi2GetNominalsOfContinuousStates(c, x.as_mut_ptr(), x.len())
+                lib.fmi2GetNominalsOfContinuousStates(c, x.as_mut_ptr(), nx)
             }
             Fun::SetRealInputDerivatives => lib.fmi2SetRealInputDerivatives(c, &input, 1, &1, &0.0),
             Fun::GetRealOutputDerivatives => {
@@ -927,6 +1093,74 @@ fn every_function_in_every_state() {
     );
     assert_eq!(per_state, 56);
     assert_eq!(calls, MODELS.len() * REACHABLE.len() * per_state);
+}
+
+/// The expected status of `f` in `st` of a Model Exchange instance, and what its message
+/// says.
+fn me_expectation(f: Fun, st: St) -> (fmi2Status, String) {
+    if !allowed_by_me_standard(&f.name(), st) {
+        return (ERROR, format!("illegal call in state {st:?}"));
+    }
+    let (status, needle) = match f {
+        Fun::GetDirectionalDerivative => (ERROR, "directional derivatives are not provided"),
+        // Allowed, but the parameters that made initialization fail (a NaN inertia) are the
+        // ones a preview of the model would start from.
+        Fun::GetDerivatives
+        | Fun::GetEventIndicators
+        | Fun::GetContinuousStates
+        | Fun::GetNominalsOfContinuousStates
+            if st == St::Error =>
+        {
+            (ERROR, "cannot be computed yet: J_B (NaN)")
+        }
+        _ => (OK, ""),
+    };
+    (status, needle.into())
+}
+
+#[test]
+fn every_function_in_every_state_of_a_model_exchange_instance() {
+    let mut calls = 0;
+    let mut by_outcome: HashMap<&str, usize> = HashMap::new();
+    for m in models().into_iter().filter(|m| m.exchange.is_some()) {
+        let donor = Donor::new_me(&m, &format!("hard-me-matrix-{}-donor", m.label));
+        for st in REACHABLE_ME {
+            for f in FUNS {
+                let kind = fmi2StatusKind_fmi2LastSuccessfulTime;
+                let name = format!("hard-me-matrix-{}-{st:?}-{f:?}", m.label);
+                let inst = me_instance_in(&m, &name, st);
+                if f == Fun::FreeInstance {
+                    // SAFETY: a live instance of `m`, not used again.
+                    assert!(unsafe { invoke(f, kind, inst.c(), &m, &donor, 0.0, st) }.is_none());
+                    inst.c.set(ptr::null_mut());
+                    *by_outcome.entry("void").or_default() += 1;
+                } else {
+                    let (expected, needle) = me_expectation(f, st);
+                    inst.expect(&f.name(), expected, &needle, || {
+                        // SAFETY: a live instance of `m`.
+                        unsafe { invoke(f, kind, inst.c(), &m, &donor, 0.0, st) }.expect("a status")
+                    });
+                    let outcome = match expected {
+                        OK => "OK",
+                        _ if needle.starts_with("illegal call") => "Error (illegal)",
+                        _ => "Error (not provided or not computable)",
+                    };
+                    *by_outcome.entry(outcome).or_default() += 1;
+                }
+                calls += 1;
+            }
+        }
+    }
+    println!(
+        "every_function_in_every_state_of_a_model_exchange_instance: {calls} calls: \
+         {by_outcome:?}"
+    );
+    assert_eq!(
+        calls,
+        FUNS.len() * REACHABLE_ME.len(),
+        "one model offers Model Exchange"
+    );
+    assert!(by_outcome["OK"] > 100, "{by_outcome:?}");
 }
 
 // ---------------------------------------------------------------------------------------------
