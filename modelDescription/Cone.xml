@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Cone" guid="{498573b6-2f05-5c15-8b7b-539575abd829}" description="Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="12">
+<fmiModelDescription fmiVersion="2.0" modelName="Cone" guid="{7a0b03d1-0287-500b-9729-925f1cf22ba0}" description="Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="12">
   <ModelExchange modelIdentifier="Cone" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="Cone" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -59,6 +59,9 @@
     <Unit name="K/s">
       <BaseUnit s="-1" K="1"/>
     </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Torque">
@@ -111,6 +114,9 @@
     </SimpleType>
     <SimpleType name="TemperatureRate">
       <Real quantity="TemperatureRate" unit="K/s"/>
+    </SimpleType>
+    <SimpleType name="Velocity">
+      <Real quantity="Velocity" unit="m/s"/>
     </SimpleType>
     <SimpleType name="ShiftLinkageModel" description="How the shift linkage applies the engagement">
       <Enumeration>
@@ -775,6 +781,9 @@
     <ScalarVariable name="der(T)" valueReference="204" description="Time derivative of the clutch temperature T (0 in non-thermal models)" causality="local" variability="continuous">
       <Real declaredType="TemperatureRate" unit="K/s" derivative="20"/>
     </ScalarVariable>
+    <ScalarVariable name="der(X)" valueReference="205" description="Shift linkage speed (0 with shift_linkage_model = PhysicalSignal)" causality="local" variability="continuous">
+      <Real declaredType="Velocity" unit="m/s" derivative="21"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -783,25 +792,26 @@
       <Unknown index="8" dependencies="8"/>
       <Unknown index="9" dependencies="9"/>
       <Unknown index="10" dependencies="6 7"/>
-      <Unknown index="11" dependencies="1 2 3 6 7 20"/>
-      <Unknown index="12" dependencies="3 6 7 20"/>
-      <Unknown index="13" dependencies="3 6 7 20"/>
-      <Unknown index="14" dependencies="3"/>
-      <Unknown index="15" dependencies="1 2 3 6 7 20"/>
-      <Unknown index="16" dependencies="1 2 3 6 7 20"/>
-      <Unknown index="17" dependencies="3 6 7 20"/>
-      <Unknown index="18" dependencies="3 6 7 20"/>
+      <Unknown index="11" dependencies="1 2 3 4 6 7 20 21"/>
+      <Unknown index="12" dependencies="3 4 6 7 20 21"/>
+      <Unknown index="13" dependencies="3 4 6 7 20 21"/>
+      <Unknown index="14" dependencies="3 4 21"/>
+      <Unknown index="15" dependencies="1 2 3 4 6 7 20 21"/>
+      <Unknown index="16" dependencies="1 2 3 4 6 7 20 21"/>
+      <Unknown index="17" dependencies="3 4 6 7 20 21"/>
+      <Unknown index="18" dependencies="3 4 6 7 20 21"/>
       <Unknown index="19" dependencies="19"/>
       <Unknown index="20" dependencies="20"/>
-      <Unknown index="21" dependencies=""/>
+      <Unknown index="21" dependencies="21"/>
     </Outputs>
     <Derivatives>
       <Unknown index="200" dependencies="6"/>
       <Unknown index="201" dependencies="7"/>
-      <Unknown index="202" dependencies="1 2 3 6 7 20"/>
-      <Unknown index="203" dependencies="1 2 3 6 7 20"/>
-      <Unknown index="204" dependencies="3 6 7 20"/>
-      <Unknown index="205" dependencies="3 5 6 7 20"/>
+      <Unknown index="202" dependencies="1 2 3 4 6 7 20 21"/>
+      <Unknown index="203" dependencies="1 2 3 4 6 7 20 21"/>
+      <Unknown index="204" dependencies="3 4 6 7 20 21"/>
+      <Unknown index="205" dependencies="3 4 5 6 7 20 21"/>
+      <Unknown index="206" dependencies="4 21"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -826,6 +836,7 @@
       <Unknown index="203"/>
       <Unknown index="204"/>
       <Unknown index="205"/>
+      <Unknown index="206"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -135,8 +135,9 @@ pub trait Exchange<V> {
     /// Takes the inputs in `v` (the importer sets them in either mode).
     fn take_inputs(&mut self, v: &V);
     fn set_time(&mut self, t: f64);
-    fn states(&self) -> &[f64];
-    /// `x` has as many elements as [`Exchange::states`] (the instance checks).
+    /// The continuous states into `x`, which has as many elements as the description
+    /// declares (the instance checks the importer's arrays against it).
+    fn states(&self, x: &mut [f64]);
     fn set_states(&mut self, x: &[f64]);
     /// The time derivatives of the states in the current discrete state.
     fn derivatives(&self, dx: &mut [f64]);
@@ -631,7 +632,7 @@ impl<M: Model> Instance<M> {
         let exchange = exchange_of(&mut model);
         exchange.take_inputs(&self.vars);
         match function {
-            Function::GetContinuousStates => out.copy_from_slice(exchange.states()),
+            Function::GetContinuousStates => exchange.states(out),
             Function::GetNominalsOfContinuousStates => exchange.nominals(out),
             Function::GetDerivatives => exchange.derivatives(out),
             _ => exchange.indicators(out),
@@ -961,11 +962,7 @@ impl<M: Model> Component for Instance<M> {
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         let f = Function::SetContinuousStates;
-        let model = self
-            .model
-            .as_mut()
-            .expect("a model exists in a Model Exchange mode");
-        let n = exchange_of(model).states().len();
+        let n = M::description().info.exchange.map_or(0, |e| e.states.len());
         self.count(f, "nx", x.len(), n, "continuous states")?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let m = format!(
@@ -1005,7 +1002,7 @@ impl<M: Model> Component for Instance<M> {
             .as_mut()
             .expect("a model exists in a Model Exchange mode");
         match function {
-            Function::GetContinuousStates => out.copy_from_slice(exchange_of(model).states()),
+            Function::GetContinuousStates => exchange_of(model).states(out),
             Function::GetNominalsOfContinuousStates => exchange_of(model).nominals(out),
             Function::GetDerivatives => self.exchange_now(function)?.derivatives(out),
             Function::GetEventIndicators => self.exchange_now(function)?.indicators(out),

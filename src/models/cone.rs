@@ -166,13 +166,15 @@ model_variables! {
         der_E_loss: f64 = 0.0, Meta::derivative("der(E_loss)", &POWER);
         /// Time derivative of the clutch temperature T (0 in non-thermal models)
         der_T: f64 = 0.0, Meta::derivative("der(T)", &TEMPERATURE_RATE);
+        /// Shift linkage speed (0 with shift_linkage_model = PhysicalSignal)
+        der_X: f64 = 0.0, Meta::derivative("der(X)", &VELOCITY);
     }
 }
 
 static INFO: ModelInfo<ConeVariables> = ModelInfo {
     identifier: "Cone",
     name: "Cone",
-    guid: "{498573b6-2f05-5c15-8b7b-539575abd829}",
+    guid: "{7a0b03d1-0287-500b-9729-925f1cf22ba0}",
     description: "Cone Clutch (Engee1DMechanical.Clutches.Cone) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: ConeVariables::FIELDS,
@@ -191,6 +193,7 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
             ("w_F", "der(w_F)"),
             ("E_loss", "der(E_loss)"),
             ("T", "der(T)"),
+            ("X", "der(X)"),
         ],
         event_indicators: MAX_INDICATORS,
         dependencies: &[
@@ -202,30 +205,32 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
             ("tau", TORQUE_KNOWNS),
             ("tau_K", FORCE_KNOWNS),
             ("tau_S", FORCE_KNOWNS),
-            ("F_N", &["N"]),
+            ("F_N", &["N", "F_S", "X"]),
             ("mode", TORQUE_KNOWNS),
             ("locked", TORQUE_KNOWNS),
             ("engaged", FORCE_KNOWNS),
             ("P_loss", FORCE_KNOWNS),
             ("E_loss", &["E_loss"]),
             ("T", &["T"]),
-            ("X", &[]),
+            ("X", &["X"]),
             ("der(phi_B)", &["w_B"]),
             ("der(phi_F)", &["w_F"]),
             ("der(w_B)", TORQUE_KNOWNS),
             ("der(w_F)", TORQUE_KNOWNS),
             ("der(E_loss)", FORCE_KNOWNS),
-            ("der(T)", &["Q_H", "N", "w_B", "w_F", "T"]),
+            ("der(T)", &["Q_H", "N", "w_B", "w_F", "T", "F_S", "X"]),
+            ("der(X)", &["F_S", "X"]),
         ],
     }),
 };
 
 /// What the friction torque and the dissipation depend on in Model Exchange: the normal
-/// force and, through the friction tables, slip and temperature.
-const FORCE_KNOWNS: &[&str] = &["N", "w_B", "w_F", "T"];
+/// force (the input N, or the shift linkage's contact force from its force and position)
+/// and, through the friction tables, slip and temperature.
+const FORCE_KNOWNS: &[&str] = &["N", "F_S", "X", "w_B", "w_F", "T"];
 /// What the clutch torque, the accelerations and the mode depend on: the external torques
 /// (the torque a locked clutch must carry) and the friction torque's knowns.
-const TORQUE_KNOWNS: &[&str] = &["tau_B", "tau_F", "N", "w_B", "w_F", "T"];
+const TORQUE_KNOWNS: &[&str] = &["tau_B", "tau_F", "N", "F_S", "X", "w_B", "w_F", "T"];
 
 static DESCRIPTION: std::sync::LazyLock<Description<ConeVariables>> =
     std::sync::LazyLock::new(|| Description::new(&INFO));
@@ -716,6 +721,10 @@ impl HeldInputs<NX> for Clutch {
         let (t0, path) = &self.linkage_path;
         path.position(t - t0)
     }
+    fn x_e_rate(&self, t: f64) -> f64 {
+        let (t0, path) = &self.linkage_path;
+        path.speed(t - t0)
+    }
     /// Starts the linkage's exact trajectory anew at `(t, x_e)` with the present force and
     /// contact state (`x_e` from the trajectory so far, taken before they changed).
     fn restart_linkage(&mut self, t: f64, x_e: f64) {
@@ -961,6 +970,12 @@ impl System<NX> for Clutch {
         Inputs::new(v)
     }
 
+    const LINKAGE_STATE: bool = true;
+
+    fn linkage_direction(&self) -> f64 {
+        self.p.linkage.map_or(1.0, |l| l.dir)
+    }
+
     /// The discrete state at the start follows from the parameters and inputs: the linkage
     /// contact, threshold and table regions silently, then the friction mode through the event
     /// iteration (a Locked start that cannot hold unlocks at once; an Unlocked start at zero
@@ -1002,6 +1017,7 @@ impl System<NX> for Clutch {
         v.der_w_F = dx[W_F];
         v.der_E_loss = dx[E_LOSS];
         v.der_T = dx[TEMP];
+        v.der_X = self.p.linkage.map_or(0.0, |l| l.dir * self.x_e_rate(t));
     }
 }
 
@@ -1060,18 +1076,6 @@ impl Model for Cone {
             settled: None,
         };
         Ok(Cone { sim })
-    }
-
-    /// The shift linkage follows its exact trajectory in time, which is no state an
-    /// importer's solver could integrate (yet).
-    fn exchange_refused(&self) -> Option<String> {
-        self.sim.sys.p.linkage.map(|_| {
-            "shift_linkage_model = ConservingPort is not available in Model Exchange yet (the \
-             linkage position is no continuous state of this version); use \
-             shift_linkage_model = PhysicalSignal, or Co-Simulation (fmuType = \
-             fmi2CoSimulation), which simulates the linkage"
-                .to_owned()
-        })
     }
 
     fn retune(&mut self, v: &ConeVariables) -> Result<(), String> {

@@ -49,7 +49,20 @@ pub trait System<const N: usize>: HeldInputs<N> {
     /// Takes `discrete` over after checking it against the system's parameters; `t` is the
     /// time of the state it belongs to.
     fn install(&mut self, discrete: &Self::Discrete, t: f64) -> Result<(), String>;
+    /// Model Exchange: the shift linkage's position is one more continuous state, after the
+    /// integrator's `N` (the output `X`, `direction` times the position `x_e` along the
+    /// engaging direction; 0, and constant, in a configuration without a linkage). In
+    /// Co-Simulation the linkage follows its exact trajectory instead.
+    const LINKAGE_STATE: bool = false;
+    /// The sign between the linkage state and `x_e` (`x_e = direction * X`).
+    fn linkage_direction(&self) -> f64 {
+        1.0
+    }
 }
+
+/// The scale of a linkage position (its nominal in Model Exchange): a millimetre, the order
+/// of a clutch's axial travel.
+const LINKAGE_NOMINAL: f64 = 1e-3;
 
 /// The dynamic state of a [`Simulation`]: time, continuous state, the integrator's memory and
 /// the system's own part.
@@ -162,19 +175,31 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         self.settled = None;
     }
 
-    fn states(&self) -> &[f64] {
-        &self.x
+    fn states(&self, x: &mut [f64]) {
+        x[..N].copy_from_slice(&self.x);
+        if S::LINKAGE_STATE {
+            x[N] = self.sys.linkage_direction() * self.sys.x_e(self.t);
+        }
     }
 
+    /// The linkage position set starts its trajectory there (at rest where there is no
+    /// linkage), so that the right-hand side and the indicators see it at the time set.
     fn set_states(&mut self, x: &[f64]) {
-        self.x.copy_from_slice(x);
+        self.x.copy_from_slice(&x[..N]);
+        if S::LINKAGE_STATE {
+            let x_e = self.sys.linkage_direction() * x[N];
+            self.sys.restart_linkage(self.t, x_e);
+        }
         self.settled = None;
     }
 
     fn derivatives(&self, dx: &mut [f64]) {
         let mut d = [0.0; N];
         self.sys.derivatives(self.t, &self.x, &mut d);
-        dx.copy_from_slice(&d);
+        dx[..N].copy_from_slice(&d);
+        if S::LINKAGE_STATE {
+            dx[N] = self.sys.linkage_direction() * self.sys.x_e_rate(self.t);
+        }
     }
 
     /// Ours hold while non-negative and signal an event once negative
@@ -198,7 +223,8 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
     }
 
     /// The scales of the integrator's own error weights (absolute tolerance over relative
-    /// tolerance: speeds, energy, temperature); 1 for the angles, which it leaves out.
+    /// tolerance: speeds, energy, temperature); 1 for the angles, which it leaves out;
+    /// [`LINKAGE_NOMINAL`] for the linkage.
     fn nominals(&self, out: &mut [f64]) {
         for (out, &atol) in out.iter_mut().zip(&self.solver.atol) {
             *out = if atol > 0.0 {
@@ -206,6 +232,9 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
             } else {
                 1.0
             };
+        }
+        if S::LINKAGE_STATE {
+            out[N] = LINKAGE_NOMINAL;
         }
     }
 

@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 
 from conftest import cone_lock, fmu_defaults
+from test_cone_configurations import LINKAGE_PARAMS, linkage_push
 
 OUTPUTS = ["w_B", "w_F", "w", "E_loss", "T", "tau", "mode", "locked", "P_loss", "der(w_B)",
            "der(E_loss)"]
@@ -146,17 +147,30 @@ def test_a_locked_clutch_unlocks_under_a_rising_torque_at_the_closed_form_time(c
     assert r["w_B"][k] > 50 and np.all(np.diff(r["w_B"]) >= 0)
 
 
-def test_the_shift_linkage_is_refused_in_model_exchange_with_a_message(cone_fmu_path):
-    log = []
-
-    def logger(_env, _instance, status, category, message):
-        log.append(message.decode())
-
-    with pytest.raises(Exception):
-        fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange",
-                          start_values=dict(shift_linkage_model=CONSERVING_PORT), logger=logger)
-    assert any("fmi2ExitInitializationMode: shift_linkage_model = ConservingPort is not "
-               "available in Model Exchange" in m for m in log), log
+@pytest.mark.parametrize("direction, sign", [(1, 1.0), (2, -1.0)])
+def test_the_shift_linkage_pushes_the_cone_in_at_the_closed_form(cone_fmu_path, direction, sign):
+    # The linkage position X is the seventh state; free, it travels at F_S / b, meets the cup
+    # at t_c = gap b / F_S = 3 ms and then relaxes at lambda = k / (b + c) onto
+    # gap + F_S / k, pressing the cone with the contact force (linkage_push of
+    # test_cone_configurations.py, which Co-Simulation matches). CVode at rtol 1e-10 with the
+    # position's nominal 1 mm: X to 1e-9 m, the normal force (k times a position error) to
+    # 1e6 N/m * 1e-9 m = 1e-3 N.
+    params = dict(LINKAGE_PARAMS, linkage_travel_direction=direction)
+    table = constant_inputs(dict(tau_B=5.0, tau_F=-2.0, F_S=100.0 * sign))
+    r = fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange", solver="CVode",
+                          start_values=params, input=table, stop_time=0.05, output_interval=1e-4,
+                          relative_tolerance=1e-10, output=OUTPUTS + ["X", "F_N", "engaged"])
+    x_e, n = linkage_push(100.0, r["time"])
+    assert np.max(np.abs(sign * r["X"] - x_e)) < 1e-9
+    # The force jumps at the contact (the stop's damping takes c / (b + c) of F_S at once):
+    # the two rows fmpy records at the event are left out.
+    t_c = 3e-3
+    apart = np.abs(r["time"] - t_c) > 1e-9
+    assert np.max(np.abs(r["F_N"] - n)[apart]) < 1e-3
+    k = int(np.argmax(r["engaged"]))
+    assert abs(r["time"][k] - t_c) < 1e-9 and np.all(r["F_N"][:k] == 0.0)
+    assert r["F_N"][k] == pytest.approx(100.0 * 1000.0 / 1100.0, rel=1e-6), "c F_S / (b + c)"
+    assert abs(r["F_N"][-1] - 100.0) < 1e-3 and r["locked"][-1]
 
 
 def test_the_dog_offers_co_simulation_only(dog_fmu_path):
@@ -165,4 +179,4 @@ def test_the_dog_offers_co_simulation_only(dog_fmu_path):
     cone = fmpy.read_model_description(str(dog_fmu_path).replace("Dog", "Cone"))
     assert cone.modelExchange is not None and cone.numberOfEventIndicators == 12
     states = [d.variable.derivative.name for d in cone.derivatives]
-    assert states == ["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T"]
+    assert states == ["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T", "X"]
