@@ -170,12 +170,6 @@ pub trait Model: Sized + Clone + Send + 'static {
     /// message and leaves the model unchanged.
     fn retune(&mut self, vars: &Self::Vars) -> Result<(), String>;
 
-    /// Why this configuration cannot run in Model Exchange, if it cannot (a model without
-    /// `<ModelExchange>` in its description is refused by `fmi2Instantiate` already).
-    fn exchange_refused(&self) -> Option<String> {
-        None
-    }
-
     /// The running model behind the calls below.
     fn running(&self) -> &dyn Running<Self::Vars>;
     fn running_mut(&mut self) -> &mut dyn Running<Self::Vars>;
@@ -622,14 +616,12 @@ impl<M: Model> Instance<M> {
             .check_inputs()
             .and_then(|()| M::initialize(&self.vars, &self.experiment, &mut StepReport::default()));
         let mut model = match preview {
-            Ok(model) if model.exchange_refused().is_none() => model,
-            Ok(model) => {
-                let why = model.exchange_refused().unwrap_or_default();
-                return Err(self.fail(function, &format!("cannot be computed: {why}")));
-            }
+            Ok(model) => model,
             Err(m) => return Err(self.fail(function, &format!("cannot be computed yet: {m}"))),
         };
-        let exchange = exchange_of(&mut model);
+        let Some(exchange) = model.running_mut().exchange() else {
+            return Err(self.fail(function, NO_EXCHANGE));
+        };
         exchange.take_inputs(&self.vars);
         match function {
             Function::GetContinuousStates => exchange.states(out),
@@ -796,19 +788,10 @@ impl<M: Model> Component for Instance<M> {
             .map_err(|m| self.fail_into_error(f, &m))?;
         let mut model = M::initialize(&self.vars, &self.experiment, &mut self.report)
             .map_err(|m| self.fail_into_error(f, &m))?;
-        if self.interface == Interface::ModelExchange {
-            let refused = match model.exchange_refused() {
-                Some(why) => Some(why),
-                None if model.running_mut().exchange().is_none() => Some(
-                    "this configuration has no Model Exchange form; use Co-Simulation \
-                     (fmuType = fmi2CoSimulation)"
-                        .to_owned(),
-                ),
-                None => None,
-            };
-            if let Some(why) = refused {
-                return Err(self.fail_into_error(f, &why));
-            }
+        // (A guard for `exchange_of`: every configuration of a model whose description offers
+        // Model Exchange has a Model Exchange form.)
+        if self.interface == Interface::ModelExchange && model.running_mut().exchange().is_none() {
+            return Err(self.fail_into_error(f, NO_EXCHANGE));
         }
         model.write_outputs(&mut self.vars);
         self.log_events();
@@ -1076,11 +1059,6 @@ impl<M: Model> Component for Instance<M> {
                 ),
             ));
         }
-        if matches!(s.state, State::EventMode | State::ContinuousTimeMode)
-            && let Some(why) = s.model.as_ref().and_then(M::exchange_refused)
-        {
-            return Err(self.fail(f, &format!("FMUstate cannot run in Model Exchange: {why}")));
-        }
         self.state = s.state;
         self.vars = s.vars.clone();
         self.experiment = s.experiment;
@@ -1140,6 +1118,9 @@ fn settable_in(state: State) -> Roles {
         _ => Roles::NONE,
     }
 }
+
+const NO_EXCHANGE: &str = "this configuration has no Model Exchange form; use Co-Simulation \
+                           (fmuType = fmi2CoSimulation)";
 
 const OTHER_MODEL: &str = "FMUstate is a state of another model (of the other FMU of this \
                            library); a state can only be restored into an instance of the \
