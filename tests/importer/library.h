@@ -29,7 +29,10 @@ static void *library_function(const char *name) { return dlsym(library, name); }
     X(fmi2Reset) X(fmi2DoStep) X(fmi2GetReal) X(fmi2SetReal) X(fmi2GetInteger)                \
     X(fmi2SetInteger) X(fmi2GetBoolean) X(fmi2SetBoolean) X(fmi2GetFMUstate)                  \
     X(fmi2SetFMUstate) X(fmi2FreeFMUstate) X(fmi2SerializedFMUstateSize)                      \
-    X(fmi2SerializeFMUstate) X(fmi2DeSerializeFMUstate)
+    X(fmi2SerializeFMUstate) X(fmi2DeSerializeFMUstate) X(fmi2EnterEventMode)                 \
+    X(fmi2NewDiscreteStates) X(fmi2EnterContinuousTimeMode) X(fmi2CompletedIntegratorStep)    \
+    X(fmi2SetTime) X(fmi2SetContinuousStates) X(fmi2GetDerivatives) X(fmi2GetEventIndicators) \
+    X(fmi2GetContinuousStates) X(fmi2GetNominalsOfContinuousStates)
 
 /* fmi2Xxx: the library's function, with the standard's type fmi2XxxTYPE. */
 #define DECLARE(name) static name##TYPE *name;

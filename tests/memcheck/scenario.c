@@ -1,9 +1,10 @@
 /* A full scenario through the FMU's shared library, as an importer written in C drives it, for
  * Valgrind memcheck (scripts/memcheck): both models, instantiate, initialize, step, read,
- * FMU state get/set/serialize/deserialize/free, an error path, reset, re-run, terminate, free.
- * Exits non-zero when a call does not return what the scenario expects.
+ * FMU state get/set/serialize/deserialize/free, an error path, reset, re-run, terminate, free;
+ * then the Cone in Model Exchange, driven by an explicit Euler loop with its events, through
+ * its FMU states. Exits non-zero when a call does not return what the scenario expects.
  *
- * usage: scenario <library.so> <Cone GUID> <Dog GUID>
+ * usage: scenario <library.so> <Cone GUID> <Dog GUID> <Cone bad vr> <Dog bad vr> <Cone nx> <Cone nz>
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -94,9 +95,79 @@ static void scenario(const char *guid, const char *name, fmi2ValueReference bad_
     fmi2FreeInstance(c);
 }
 
+/* The Cone in Model Exchange with `nx` states and `nz` event indicators: the default
+ * engagement by explicit Euler steps of 1 ms, an event update wherever an indicator changed
+ * its domain (the lock), an FMU state taken, serialized, deserialized and restored on the way,
+ * then terminate and free. */
+static void exchange_scenario(const char *guid, const char *name, size_t nx, size_t nz) {
+    fmi2Component c = fmi2Instantiate(name, fmi2ModelExchange, guid, "file:///tmp", &callbacks, fmi2False, fmi2False);
+    if (!c) {
+        fprintf(stderr, "fmi2Instantiate(%s, fmi2ModelExchange) failed\n", name);
+        failures++;
+        return;
+    }
+    double *x = calloc(nx, sizeof *x), *dx = calloc(nx, sizeof *dx), *nominal = calloc(nx, sizeof *nominal);
+    double *z = calloc(nz, sizeof *z), *z_old = calloc(nz, sizeof *z_old);
+    fmi2EventInfo info;
+    expect("fmi2SetupExperiment", fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+    expect("fmi2EnterInitializationMode", fmi2EnterInitializationMode(c), 0);
+    expect("fmi2ExitInitializationMode", fmi2ExitInitializationMode(c), 0);
+    expect("fmi2NewDiscreteStates", fmi2NewDiscreteStates(c, &info), 0);
+    expect("fmi2EnterContinuousTimeMode", fmi2EnterContinuousTimeMode(c), 0);
+    expect("fmi2GetNominalsOfContinuousStates", fmi2GetNominalsOfContinuousStates(c, nominal, nx), 0);
+    expect("fmi2GetEventIndicators", fmi2GetEventIndicators(c, z_old, nz), 0);
+    fmi2FMUstate state = NULL;
+    int events = 0;
+    double t = 0.0, h = 1e-3;
+    for (int k = 0; k < 400; k++) {
+        expect("fmi2GetContinuousStates", fmi2GetContinuousStates(c, x, nx), 0);
+        expect("fmi2GetDerivatives", fmi2GetDerivatives(c, dx, nx), 0);
+        for (size_t i = 0; i < nx; i++) x[i] += h * dx[i];
+        t += h;
+        expect("fmi2SetTime", fmi2SetTime(c, t), 0);
+        expect("fmi2SetContinuousStates", fmi2SetContinuousStates(c, x, nx), 0);
+        expect("fmi2GetEventIndicators", fmi2GetEventIndicators(c, z, nz), 0);
+        fmi2Boolean enter = fmi2True, terminate = fmi2True;
+        expect("fmi2CompletedIntegratorStep", fmi2CompletedIntegratorStep(c, fmi2True, &enter, &terminate), 0);
+        int event = enter;
+        for (size_t i = 0; i < nz; i++) event |= (z[i] > 0) != (z_old[i] > 0);
+        if (event) {
+            events++;
+            expect("fmi2EnterEventMode", fmi2EnterEventMode(c), 0);
+            expect("fmi2NewDiscreteStates", fmi2NewDiscreteStates(c, &info), 0);
+            expect("fmi2EnterContinuousTimeMode", fmi2EnterContinuousTimeMode(c), 0);
+            expect("fmi2GetEventIndicators", fmi2GetEventIndicators(c, z, nz), 0);
+        }
+        memcpy(z_old, z, nz * sizeof *z);
+        if (k == 100) {
+            expect("fmi2GetFMUstate", fmi2GetFMUstate(c, &state), 0);
+            size_t size = 0;
+            expect("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSize(c, state, &size), 0);
+            fmi2Byte *bytes = malloc(size);
+            expect("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, state, bytes, size), 0);
+            expect("fmi2DeSerializeFMUstate (reuse)", fmi2DeSerializeFMUstate(c, bytes, size, &state), 0);
+            free(bytes);
+            expect("fmi2SetFMUstate", fmi2SetFMUstate(c, state), 0);
+            expect("fmi2FreeFMUstate", fmi2FreeFMUstate(c, &state), 0);
+        }
+    }
+    if (events < 1) {
+        fprintf(stderr, "%s: the default engagement locked at no event\n", name);
+        failures++;
+    }
+    expect("fmi2Terminate", fmi2Terminate(c), 0);
+    expect("fmi2GetContinuousStates (terminated)", fmi2GetContinuousStates(c, x, nx), 0);
+    fmi2FreeInstance(c);
+    free(x);
+    free(dx);
+    free(nominal);
+    free(z);
+    free(z_old);
+}
+
 int main(int argc, char **argv) {
-    if (argc != 6) {
-        fprintf(stderr, "usage: %s library.so cone-guid dog-guid cone-bad-vr dog-bad-vr\n", argv[0]);
+    if (argc != 8) {
+        fprintf(stderr, "usage: %s library.so cone-guid dog-guid cone-bad-vr dog-bad-vr cone-nx cone-nz\n", argv[0]);
         return 2;
     }
     load_library(argv[1]);
@@ -106,6 +177,8 @@ int main(int argc, char **argv) {
     /* Twice more: anything an instance left behind would now show up three times. */
     scenario(argv[2], "memcheck-cone-2", (fmi2ValueReference)atoi(argv[4]), 0.1);
     scenario(argv[3], "memcheck-dog-2", (fmi2ValueReference)atoi(argv[5]), 0.0);
+    exchange_scenario(argv[2], "memcheck-cone-me", (size_t)atoi(argv[6]), (size_t)atoi(argv[7]));
+    exchange_scenario(argv[2], "memcheck-cone-me-2", (size_t)atoi(argv[6]), (size_t)atoi(argv[7]));
     /* The library is not unloaded: its model descriptions, computed once per process on first
      * use, are Rust statics, which are never dropped, so after dlclose memcheck would report
      * them as lost although nothing leaks per instance. Loaded, they are still reachable. */
