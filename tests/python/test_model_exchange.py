@@ -26,6 +26,8 @@ import numpy as np
 import pytest
 
 from conftest import cone_lock, fmu_defaults
+from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F5_INPUTS, F5_PARAMS, f1_exact,
+                                  f5_exact)
 from test_cone_configurations import LINKAGE_PARAMS, linkage_push
 
 OUTPUTS = ["w_B", "w_F", "w", "E_loss", "T", "tau", "mode", "locked", "P_loss", "der(w_B)",
@@ -81,6 +83,52 @@ def test_the_default_engagement_with_euler_matches_the_closed_form(cone_fmu_path
     j_b = fmu_defaults(cone_fmu_path)["J_B"]
     slipping = r["time"][:k]
     assert np.allclose(r["w_B"][:k], w0 - tau_k / j_b * slipping, rtol=0, atol=1e-9 * w0)
+
+
+# The acceptance cases of docs/design/numerics.md with closed forms (test_cone_acceptance.py):
+# F1 engagement (slips, locks), F2 stays locked, F5 reversal without dwell (slips through zero
+# into the other direction).
+ACCEPTANCE = {
+    "F1": (F1_PARAMS, F1_INPUTS, 1.0, f1_exact),
+    "F2": (F2_PARAMS, F1_INPUTS, 1.0, lambda t: dict(w_B=12 * t, w_F=12 * t, phi_B=6 * t**2,
+                                                     phi_F=6 * t**2, E_loss=0 * t,
+                                                     mode=0 * t)),
+    "F5": (F5_PARAMS, F5_INPUTS, 0.02, f5_exact),
+}
+
+
+@pytest.mark.parametrize("case", ACCEPTANCE)
+@pytest.mark.parametrize("solver", ["CVode", "Euler"])
+def test_acceptance_cases_in_model_exchange(cone_fmu_path, case, solver):
+    params, inputs, stop, exact = ACCEPTANCE[case]
+    h = stop / 1000  # output interval; Euler steps h_e = h / 10
+    h_e = h / 10
+    options = (dict(relative_tolerance=1e-10, output_interval=h) if solver == "CVode" else
+               dict(step_size=h_e, output_interval=h_e))
+    r = fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange", solver=solver,
+                          start_values=params, input=constant_inputs(inputs), stop_time=stop,
+                          record_events=False, output=OUTPUTS + ["phi_B", "phi_F"], **options)
+    t = r["time"]
+    ex = exact(t)
+    for name in ("w_B", "w_F", "phi_B", "phi_F", "E_loss"):
+        scale = max(1.0, np.max(np.abs(ex[name])))
+        if solver == "CVode":
+            # its tolerance times the quantity's size (a margin of 1000)
+            bound = 1e-7 * scale
+        else:
+            # Speeds are linear in each mode, so exact; the event is found at the first step
+            # end past it: off by at most two steps of the largest rate. Angles and E_loss are
+            # quadratic: Euler's left sums of their linear rates are off by h_e / 2 times the
+            # rate's change over the run, at most h_e / 2 |second derivative| stop.
+            rate = np.max(np.abs(np.gradient(ex[name], t)))
+            curvature = np.max(np.abs(np.gradient(np.gradient(ex[name], t), t)))
+            bound = 2 * h_e * rate + 0.5 * h_e * curvature * stop + 1e-9 * scale
+        err = np.max(np.abs(r[name] - ex[name]))
+        assert err <= bound, f"{case} {solver} {name}: {err:.3e} > {bound:.3e}"
+    # The mode of each row: CVode's located events make them all agree; Euler's can differ in
+    # the one row of the event.
+    wrong = np.count_nonzero(r["mode"] != ex["mode"])
+    assert wrong <= (0 if solver == "CVode" else 1), f"{case} {solver}: {wrong} rows"
 
 
 # Runs in every friction model with constant inputs, which slip and lock: F1's unit radius
