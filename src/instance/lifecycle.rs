@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 use crate::variables::BaseType;
 
 /// States of an FMI 2.0 instance. `StepInProgress` does not occur: steps are synchronous.
-/// (The Model Exchange states come last so that a serialized FMU state of an earlier version
-/// keeps its meaning.)
+/// (The Model Exchange states come last, so that the Co-Simulation states keep their indices
+/// in the serialized FMU state.)
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
     Instantiated,
@@ -94,10 +94,10 @@ impl States {
         self.0 & s.bit() != 0
     }
 
-    /// The states' names, for messages.
-    pub fn list(self) -> Vec<String> {
+    /// The names of the states of an instance for `interface` among them, for messages.
+    pub fn list(self, interface: Interface) -> Vec<String> {
         ALL.iter()
-            .filter(|s| self.contains(**s))
+            .filter(|s| self.contains(**s) && interface.has(**s))
             .map(|s| s.to_string())
             .collect()
     }
@@ -132,7 +132,7 @@ const READABLE: States = ALIVE.without(Instantiated);
 const SETTABLE: States = states(&[Instantiated, InitializationMode, StepComplete, EventMode]);
 const AFTER_STEP: States = states(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// The two Model Exchange modes and the states after them (shared with Co-Simulation, whose
-/// instances the Model Exchange functions refuse there: `Instance::get_continuous`).
+/// instances the Model Exchange functions refuse there: [`Function::allowed`]).
 const ME_AFTER_INIT: States = states(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 
 /// The FMI functions that act on an instance.

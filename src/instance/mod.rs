@@ -424,7 +424,7 @@ impl<M: Model> Instance<M> {
             );
             return Status::Fatal;
         }
-        if function.allowed_in().contains(self.state) {
+        if function.interface().is_some_and(|i| i != self.interface) {
             let (mine, other) = match self.interface {
                 Interface::CoSimulation => ("a Co-Simulation", "fmi2ModelExchange"),
                 Interface::ModelExchange => ("a Model Exchange", "fmi2CoSimulation"),
@@ -438,7 +438,8 @@ impl<M: Model> Instance<M> {
                 ),
             );
         }
-        let allowed = function.allowed_in().list();
+        // The states of this instance's interface only.
+        let allowed = function.allowed_in().list(self.interface);
         let rule = if allowed.is_empty() {
             "it is allowed in no state: fmi2DoStep is synchronous, so no step is ever in \
              progress"
@@ -623,12 +624,7 @@ impl<M: Model> Instance<M> {
             return Err(self.fail(function, NO_EXCHANGE));
         };
         exchange.take_inputs(&self.vars);
-        match function {
-            Function::GetContinuousStates => exchange.states(out),
-            Function::GetNominalsOfContinuousStates => exchange.nominals(out),
-            Function::GetDerivatives => exchange.derivatives(out),
-            _ => exchange.indicators(out),
-        }
+        read_continuous(exchange, function, out);
         Ok(Status::Ok)
     }
 
@@ -806,7 +802,17 @@ impl<M: Model> Component for Instance<M> {
         Ok(self.chatter_status(f))
     }
 
+    /// In Model Exchange the outputs stay readable as they are at the time, states and inputs
+    /// last set (they are computed here, where the modes that compute them on reading end).
     fn terminate(&mut self) -> Outcome {
+        if self.exchanging() && self.check_inputs().is_ok() {
+            let model = self
+                .model
+                .as_mut()
+                .expect("a model exists in a Model Exchange mode");
+            exchange_of(model).take_inputs(&self.vars);
+            model.write_outputs(&mut self.vars);
+        }
         self.state = State::Terminated;
         Ok(Status::Ok)
     }
@@ -939,6 +945,7 @@ impl<M: Model> Component for Instance<M> {
             .as_mut()
             .expect("a model exists in a Model Exchange mode");
         exchange_of(model).set_time(t);
+        // The time of an FMU state: `snapshot` checks that its model is there.
         self.last_successful_time = t;
         Ok(Status::Ok)
     }
@@ -980,17 +987,17 @@ impl<M: Model> Component for Instance<M> {
         }
         // States and nominals are what was set and what the parameters give; derivatives and
         // indicators are evaluated with the inputs, which must be finite then.
-        let model = self
-            .model
-            .as_mut()
-            .expect("a model exists in a Model Exchange mode");
-        match function {
-            Function::GetContinuousStates => exchange_of(model).states(out),
-            Function::GetNominalsOfContinuousStates => exchange_of(model).nominals(out),
-            Function::GetDerivatives => self.exchange_now(function)?.derivatives(out),
-            Function::GetEventIndicators => self.exchange_now(function)?.indicators(out),
-            _ => unreachable!("{} reads no continuous-time quantity", function.name()),
-        }
+        let exchange = match function {
+            Function::GetDerivatives | Function::GetEventIndicators => {
+                self.exchange_now(function)?
+            }
+            _ => exchange_of(
+                self.model
+                    .as_mut()
+                    .expect("a model exists after initialization"),
+            ),
+        };
+        read_continuous(exchange, function, out);
         Ok(Status::Ok)
     }
 
@@ -1080,6 +1087,18 @@ impl<M: Model> Component for Instance<M> {
         let s = snapshot::deserialize::<M>(bytes, &M::description().guid)
             .map_err(|m| self.fail(f, &format!("the serialized state is rejected: {m}")))?;
         Ok(Box::new(s))
+    }
+}
+
+/// `fmi2GetContinuousStates`, `fmi2GetNominalsOfContinuousStates`, `fmi2GetDerivatives` or
+/// `fmi2GetEventIndicators` (`function`) of `exchange` into `out`.
+fn read_continuous<V>(exchange: &dyn Exchange<V>, function: Function, out: &mut [f64]) {
+    match function {
+        Function::GetContinuousStates => exchange.states(out),
+        Function::GetNominalsOfContinuousStates => exchange.nominals(out),
+        Function::GetDerivatives => exchange.derivatives(out),
+        Function::GetEventIndicators => exchange.indicators(out),
+        _ => unreachable!("{} reads no continuous-time quantity", function.name()),
     }
 }
 

@@ -185,7 +185,8 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
         tolerance: 1e-6,
     },
     exchange: Some(ExchangeInfo {
-        // The state vector's order (PHI_B .. TEMP).
+        // The state vector's order (PHI_B .. TEMP), then the linkage position
+        // (`running::System::LINKAGE_STATE`).
         states: &[
             ("phi_B", "der(phi_B)"),
             ("phi_F", "der(phi_F)"),
@@ -249,7 +250,8 @@ const _: () = assert!(matches!(
     (PHI_B, PHI_F, W_B, W_F, E_LOSS, TEMP)
 ));
 // The shift linkage position is no integrator state: it follows its exact trajectory
-// (`Clutch::linkage_path`, physics::linkage).
+// (`Clutch::linkage_path`, physics::linkage). In Model Exchange it is the seventh state,
+// which the importer integrates (`running::System::LINKAGE_STATE`).
 
 /// Friction coefficients by friction model (docs/design/cone.md section 4), tables validated.
 // The 2-D table makes one variant large (about 2 kB); boxing it would put the model state on
@@ -838,10 +840,12 @@ impl Hybrid<NX> for Clutch {
         let mut g = Indicators::NONE;
         if let Some(l) = &self.p.linkage {
             g.extend(|out| l.linkage.indicators(self.mode.stop, q.x_e, q.f_e, out));
-            // Signed so that it is non-negative while the threshold state holds.
-            let above = q.n_in - self.p.f_threshold;
-            g.push(if self.mode.pressed { above } else { -above });
         }
+        // Signed so that it is non-negative while the threshold state holds. With the normal
+        // force a physical signal it is constant within a Co-Simulation step (the input is
+        // held); in Model Exchange the input moves with the host's time.
+        let above = q.n_in - self.p.f_threshold;
+        g.push(if self.mode.pressed { above } else { -above });
         if let Some((axis, _)) = self.p.coefficients.temperature_axis() {
             g.extend(|out| {
                 out[..2].copy_from_slice(&axis.edges(self.mode.seg_t, x[TEMP]));

@@ -165,9 +165,9 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         self.hold(S::inputs(v));
     }
 
-    /// The importer's solver may go back in time (a rejected step, a root search); the
-    /// linkage's trajectory, which Model Exchange does not follow (the configurations that
-    /// have one are refused), restarts where it is, so that it never starts after the time.
+    /// The importer's solver may go back in time (a rejected step, a root search): the
+    /// linkage's trajectory restarts where it is (its position is a state the importer sets
+    /// next), so that it never starts after the time.
     fn set_time(&mut self, t: f64) {
         let x_e = self.sys.x_e(self.t);
         self.t = t;
@@ -238,6 +238,10 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         }
     }
 
+    /// **\[decision\]** When the event iteration does not settle, the chatter guard chooses the
+    /// mode as in Co-Simulation and the instance returns `fmi2Warning`; the importer goes on
+    /// in that mode (Co-Simulation turns events off for the rest of its step, Model Exchange
+    /// has no such step), and an indicator already negative there signals again.
     fn event_update(&mut self, report: &mut StepReport) -> Result<bool, String> {
         report.clear();
         let before = self.x;

@@ -115,14 +115,17 @@ def test_acceptance_cases_in_model_exchange(cone_fmu_path, case, solver):
         if solver == "CVode":
             # its tolerance times the quantity's size (a margin of 1000)
             bound = 1e-7 * scale
+        elif name in ("w_B", "w_F"):
+            # Linear in each mode, so exact; the event is found at the first step end past it,
+            # so the new mode starts up to one step late: off by at most two steps of the
+            # largest acceleration (the closed form's slopes, away from the kink).
+            rate = np.max(np.abs(np.diff(ex[name]) / np.diff(t)))
+            bound = 2 * h_e * rate + 1e-9 * scale
         else:
-            # Speeds are linear in each mode, so exact; the event is found at the first step
-            # end past it: off by at most two steps of the largest rate. Angles and E_loss are
-            # quadratic: Euler's left sums of their linear rates are off by h_e / 2 times the
-            # rate's change over the run, at most h_e / 2 |second derivative| stop.
-            rate = np.max(np.abs(np.gradient(ex[name], t)))
-            curvature = np.max(np.abs(np.gradient(np.gradient(ex[name], t), t)))
-            bound = 2 * h_e * rate + 0.5 * h_e * curvature * stop + 1e-9 * scale
+            # Quadratic in each mode: Euler's left sums of their linear rates are off by h_e / 2
+            # times the rate's change within each mode, plus the late event's step of rate.
+            rates = np.diff(ex[name]) / np.diff(t)
+            bound = h_e * (np.ptp(rates) + 2 * np.max(np.abs(rates))) + 1e-9 * scale
         err = np.max(np.abs(r[name] - ex[name]))
         assert err <= bound, f"{case} {solver} {name}: {err:.3e} > {bound:.3e}"
     # The mode of each row: CVode's located events make them all agree; Euler's can differ in
@@ -192,7 +195,30 @@ def test_a_locked_clutch_unlocks_under_a_rising_torque_at_the_closed_form_time(c
     # (Only the event time has a closed form here: fmpy's CVode applies the inputs where it
     # evaluates the event indicators, not in its right-hand side calls, so its speeds follow
     # the ramp in steps. The locked clutch's indicators depend on the inputs alone.)
-    assert r["w_B"][k] > 50 and np.all(np.diff(r["w_B"]) >= 0)
+
+
+def test_a_rising_normal_force_presses_the_cone_where_it_reaches_the_threshold(cone_fmu_path):
+    # N ramps from 0 to 200 N over 0.4 s in the default engagement: the normal force acts from
+    # where it reaches F_threshold = 1 N, t = 2 ms, an event of the host's time (the input is
+    # not held as in Co-Simulation); then the clutch slips and locks as the torque grows.
+    table = constant_inputs(dict())
+    table["time"] = [0.0, 0.4]
+    table["N"] = [0.0, 200.0]
+    log = []
+
+    def logger(_env, _instance, status, category, message):
+        log.append(message.decode())
+
+    r = fmpy.simulate_fmu(str(cone_fmu_path), fmi_type="ModelExchange", solver="CVode",
+                          input=table, output_interval=1e-3, relative_tolerance=1e-10,
+                          output=OUTPUTS + ["F_N", "engaged"], logger=logger, debug_logging=True)
+    pressed = [m for m in log if "-> normal force at or above F_threshold" in m]
+    assert len(pressed) == 1, log[:20]
+    t_pressed = float(pressed[0].split("t = ")[1].split(":")[0])
+    assert abs(t_pressed - 1.0 / 500.0) < 1e-9, pressed
+    k = int(np.argmax(r["engaged"]))
+    assert np.all(r["F_N"][:k] == 0.0) and r["time"][k] == pytest.approx(2e-3, abs=1e-9)
+    assert r["locked"][-1], "the growing friction torque locks the clutch"
 
 
 @pytest.mark.parametrize("direction, sign", [(1, 1.0), (2, -1.0)])

@@ -1791,7 +1791,8 @@ impl<'a> Interpreter<'a> {
         self.check("fmi2Get*Status", s);
     }
 
-    /// The Model Exchange functions: exported, always an error.
+    /// A Model Exchange function with any arguments: an error on a Co-Simulation instance (or
+    /// NULL); on a Model Exchange instance only the invariants of every call.
     fn model_exchange(&mut self) {
         let (c, slot) = self.pick();
         let (n, null) = self.length();
