@@ -34,8 +34,8 @@ pub enum State {
 /// Which FMI 2.0 interface an instance was made for (`fmuType` of `fmi2Instantiate`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
-    CoSimulation,
-    ModelExchange,
+    CoSimulation = 0,
+    ModelExchange = 1,
 }
 
 impl Interface {
@@ -60,10 +60,14 @@ impl Interface {
 }
 
 impl State {
-    const fn bit(self) -> u16 {
-        1 << self as u16
+    /// The state's bit in a [`States`] of an instance for `interface`.
+    const fn bit(self, interface: Interface) -> u32 {
+        1 << (self as u32 + HALF * interface as u32)
     }
 }
+
+/// Bits per interface in a [`States`].
+const HALF: u32 = 16;
 
 impl fmt::Display for State {
     /// The state's name as the standard writes it (the variant name).
@@ -72,9 +76,12 @@ impl fmt::Display for State {
     }
 }
 
-/// A set of states.
+/// A set of states of an instance of each interface: the low half of the bits for
+/// Co-Simulation instances, the high half for Model Exchange ones. A function of one interface
+/// has only that half, so that one bit test tells whether a call is allowed in an instance's
+/// state (the states before and after a simulation are shared by both interfaces).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct States(u16);
+pub struct States(u32);
 
 const ALL: [State; 10] = [
     State::Instantiated,
@@ -90,24 +97,36 @@ const ALL: [State; 10] = [
 ];
 
 impl States {
-    pub fn contains(self, s: State) -> bool {
-        self.0 & s.bit() != 0
+    #[inline(always)]
+    pub fn contains(self, s: State, interface: Interface) -> bool {
+        self.0 & s.bit(interface) != 0
     }
 
     /// The names of the states of an instance for `interface` among them, for messages.
     pub fn list(self, interface: Interface) -> Vec<String> {
         ALL.iter()
-            .filter(|s| self.contains(**s) && interface.has(**s))
+            .filter(|s| self.contains(**s, interface) && interface.has(**s))
             .map(|s| s.to_string())
             .collect()
     }
+
+    /// Whether none of them is a state of an instance for `interface`.
+    fn none_for(self, interface: Interface) -> bool {
+        self.0 & (0xFFFF << (HALF * interface as u32)) == 0
+    }
+
+    /// The same states, for instances of `interface` only.
+    const fn only(self, interface: Interface) -> States {
+        States(self.0 & (0xFFFF << (HALF * interface as u32)))
+    }
 }
 
+/// `list` in instances of both interfaces.
 const fn states(list: &[State]) -> States {
     let mut bits = 0;
     let mut i = 0;
     while i < list.len() {
-        bits |= list[i].bit();
+        bits |= list[i].bit(Interface::CoSimulation) | list[i].bit(Interface::ModelExchange);
         i += 1;
     }
     States(bits)
@@ -117,11 +136,11 @@ use State::*;
 
 impl States {
     const fn without(self, s: State) -> States {
-        States(self.0 & !s.bit())
+        States(self.0 & !(s.bit(Interface::CoSimulation) | s.bit(Interface::ModelExchange)))
     }
 
     const fn with(self, s: State) -> States {
-        States(self.0 | s.bit())
+        States(self.0 | s.bit(Interface::CoSimulation) | s.bit(Interface::ModelExchange))
     }
 }
 
@@ -132,8 +151,10 @@ const READABLE: States = ALIVE.without(Instantiated);
 const SETTABLE: States = states(&[Instantiated, InitializationMode, StepComplete, EventMode]);
 const AFTER_STEP: States = states(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// The two Model Exchange modes and the states after them (shared with Co-Simulation, whose
-/// instances the Model Exchange functions refuse there: [`Function::allowed`]).
+/// instances these functions refuse: [`ME`]).
 const ME_AFTER_INIT: States = states(&[EventMode, ContinuousTimeMode, Terminated, Error]);
+const CS: Interface = Interface::CoSimulation;
+const ME: Interface = Interface::ModelExchange;
 
 /// The FMI functions that act on an instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -226,29 +247,14 @@ impl Function {
         }
     }
 
-    /// The interface the function belongs to, if it belongs to one only: it is an illegal
-    /// call on an instance of the other, in a state they share too.
+    /// The interface the function belongs to, if the table allows it in instances of one
+    /// only: it is an illegal call on an instance of the other, in a state they share too.
     pub fn interface(self) -> Option<Interface> {
-        match self {
-            Function::DoStep
-            | Function::CancelStep
-            | Function::GetStatus
-            | Function::GetRealStatus
-            | Function::GetIntegerStatus
-            | Function::GetBooleanStatus
-            | Function::GetStringStatus
-            | Function::SetRealInputDerivatives
-            | Function::GetRealOutputDerivatives => Some(Interface::CoSimulation),
-            Function::SetTime
-            | Function::SetContinuousStates
-            | Function::EnterEventMode
-            | Function::NewDiscreteStates
-            | Function::EnterContinuousTimeMode
-            | Function::CompletedIntegratorStep
-            | Function::GetDerivatives
-            | Function::GetEventIndicators
-            | Function::GetContinuousStates
-            | Function::GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+        let allowed = self.allowed_in();
+        let (cs, me) = (Interface::CoSimulation, Interface::ModelExchange);
+        match (allowed.none_for(cs), allowed.none_for(me)) {
+            (true, false) => Some(me),
+            (false, true) => Some(cs),
             _ => None,
         }
     }
@@ -256,7 +262,7 @@ impl Function {
     /// Whether the function may be called in `state` of an instance for `interface`.
     #[inline(always)]
     pub fn allowed(self, state: State, interface: Interface) -> bool {
-        self.allowed_in().contains(state) && self.interface().is_none_or(|i| i == interface)
+        self.allowed_in().contains(state, interface)
     }
 
     /// The base type a getter or setter accesses.
@@ -289,36 +295,36 @@ impl Function {
             | Function::GetDirectionalDerivative => READABLE,
             // In Continuous-Time Mode only continuous (Real) inputs change.
             Function::SetReal => SETTABLE.with(ContinuousTimeMode),
-            Function::SetInteger
-            | Function::SetBoolean
-            | Function::SetString
-            | Function::SetRealInputDerivatives => SETTABLE,
+            Function::SetInteger | Function::SetBoolean | Function::SetString => SETTABLE,
+            Function::SetRealInputDerivatives => SETTABLE.only(CS),
             Function::GetFmuState
             | Function::SetFmuState
             | Function::FreeFmuState
             | Function::SerializedFmuStateSize
             | Function::SerializeFmuState
             | Function::DeSerializeFmuState => ALIVE,
-            Function::GetRealOutputDerivatives => AFTER_STEP,
-            Function::DoStep => states(&[StepComplete]),
+            Function::GetRealOutputDerivatives => AFTER_STEP.only(CS),
+            Function::DoStep => states(&[StepComplete]).only(CS),
             // Steps are synchronous: there is never a step in progress to cancel.
             Function::CancelStep => states(&[]),
             Function::GetStatus
             | Function::GetRealStatus
             | Function::GetIntegerStatus
             | Function::GetBooleanStatus
-            | Function::GetStringStatus => states(&[StepComplete, StepFailed, Terminated]),
-            Function::SetTime => states(&[EventMode, ContinuousTimeMode]),
+            | Function::GetStringStatus => states(&[StepComplete, StepFailed, Terminated]).only(CS),
+            Function::SetTime => states(&[EventMode, ContinuousTimeMode]).only(ME),
             Function::SetContinuousStates | Function::CompletedIntegratorStep => {
-                states(&[ContinuousTimeMode])
+                states(&[ContinuousTimeMode]).only(ME)
             }
-            Function::EnterEventMode => states(&[EventMode, ContinuousTimeMode]),
-            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => states(&[EventMode]),
-            Function::GetDerivatives => ME_AFTER_INIT,
+            Function::EnterEventMode => states(&[EventMode, ContinuousTimeMode]).only(ME),
+            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => {
+                states(&[EventMode]).only(ME)
+            }
+            Function::GetDerivatives => ME_AFTER_INIT.only(ME),
             Function::GetEventIndicators | Function::GetContinuousStates => {
-                ME_AFTER_INIT.with(InitializationMode)
+                ME_AFTER_INIT.with(InitializationMode).only(ME)
             }
-            Function::GetNominalsOfContinuousStates => ME_AFTER_INIT.with(Instantiated),
+            Function::GetNominalsOfContinuousStates => ME_AFTER_INIT.with(Instantiated).only(ME),
         }
     }
 }
@@ -329,27 +335,20 @@ mod tests {
 
     #[test]
     fn table_matches_the_standard_for_the_main_sequence() {
-        assert!(
-            Function::SetupExperiment
-                .allowed_in()
-                .contains(Instantiated)
-        );
-        assert!(
-            !Function::SetupExperiment
-                .allowed_in()
-                .contains(InitializationMode)
-        );
-        assert!(Function::DoStep.allowed_in().contains(StepComplete));
-        assert!(!Function::DoStep.allowed_in().contains(InitializationMode));
-        assert!(!Function::GetReal.allowed_in().contains(Instantiated));
-        assert!(Function::GetReal.allowed_in().contains(Error));
-        assert!(!Function::Reset.allowed_in().contains(Fatal));
-        assert!(!Function::CancelStep.allowed_in().contains(StepComplete));
+        let allowed = |f: Function, s: State| f.allowed(s, CS);
+        assert!(allowed(Function::SetupExperiment, Instantiated));
+        assert!(!allowed(Function::SetupExperiment, InitializationMode));
+        assert!(allowed(Function::DoStep, StepComplete));
+        assert!(!allowed(Function::DoStep, InitializationMode));
+        assert!(!allowed(Function::GetReal, Instantiated));
+        assert!(allowed(Function::GetReal, Error));
+        assert!(!allowed(Function::Reset, Fatal));
+        assert!(!allowed(Function::CancelStep, StepComplete));
     }
 
     #[test]
     fn table_matches_the_standard_for_model_exchange() {
-        let allowed = |f: Function, s: State| f.allowed_in().contains(s);
+        let allowed = |f: Function, s: State| f.allowed(s, ME);
         assert!(allowed(Function::NewDiscreteStates, EventMode));
         assert!(!allowed(Function::NewDiscreteStates, ContinuousTimeMode));
         assert!(allowed(Function::SetContinuousStates, ContinuousTimeMode));
@@ -367,12 +366,17 @@ mod tests {
         ));
         assert!(allowed(Function::GetContinuousStates, Terminated));
         assert!(allowed(Function::SetReal, ContinuousTimeMode));
+        assert!(!allowed(Function::SetInteger, ContinuousTimeMode));
         assert!(allowed(Function::Terminate, ContinuousTimeMode));
-        // The two interfaces' states stay apart: no Co-Simulation call in a Model Exchange
-        // state and the other way round.
-        assert!(!allowed(Function::DoStep, EventMode));
-        assert!(!allowed(Function::GetStatus, ContinuousTimeMode));
-        assert!(!allowed(Function::EnterContinuousTimeMode, StepComplete));
+        assert!(allowed(Function::GetReal, Terminated));
+        // A function of one interface is refused by instances of the other, in the states
+        // they share too.
+        assert!(!allowed(Function::GetStatus, Terminated));
+        assert!(!Function::GetContinuousStates.allowed(Terminated, CS));
+        assert!(!Function::DoStep.allowed(StepComplete, ME));
+        assert_eq!(Function::DoStep.interface(), Some(CS));
+        assert_eq!(Function::SetTime.interface(), Some(ME));
+        assert_eq!(Function::GetReal.interface(), None);
         assert!(Interface::ModelExchange.has(EventMode) && !Interface::CoSimulation.has(EventMode));
         assert!(!Interface::ModelExchange.has(StepComplete));
     }

@@ -480,7 +480,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// The outputs at the time, states and inputs the importer has set (Model Exchange), for
-    /// getter `function`; refused while an input is not finite.
+    /// getter `function`; refused while an input is not finite. Out of the Co-Simulation
+    /// getters' way.
+    #[cold]
     #[inline(never)]
     fn refresh_outputs(&mut self, function: Function) -> Outcome {
         self.exchange_now(function)?;

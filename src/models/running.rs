@@ -147,6 +147,7 @@ impl<S: System<N> + Clone, const N: usize> Simulation<S, N> {
     /// Holds inputs `u` from now on. New inputs change the right-hand side: the integrator's
     /// stored derivative is stale, and the linkage's trajectory starts anew from where the
     /// old one has taken it.
+    #[inline]
     fn hold(&mut self, u: S::Inputs) {
         if *self.sys.held() != u {
             let x_e = self.sys.x_e(self.t);

@@ -683,8 +683,7 @@ pub struct VariableTable<S: 'static> {
     by_vr: Vec<Locator>,
     /// The same value references by base type, for the getters and setters.
     sites: Sites,
-    /// The Real inputs, and the Real outputs with the state derivatives (computed like them),
-    /// by the locator of each scalar: checked at every step.
+    /// The Real inputs and outputs, by the locator of each scalar: checked at every step.
     real_inputs: Vec<Locator>,
     real_outputs: Vec<Locator>,
 }
@@ -758,9 +757,9 @@ impl<S: Default + 'static> VariableTable<S> {
                 .copied()
                 .collect()
         };
-        let real_inputs = reals(Causality::Input);
-        // The state derivatives are computed like the outputs, and checked with them.
-        let real_outputs = [reals(Causality::Output), reals(Causality::Local)].concat();
+        // (Not the state derivatives: they follow from the finite inputs and outputs, and a
+        // derivative beyond floating point shows as a non-finite output at the next step.)
+        let (real_inputs, real_outputs) = (reals(Causality::Input), reals(Causality::Output));
         VariableTable {
             fields,
             by_vr,
@@ -774,8 +773,7 @@ impl<S: Default + 'static> VariableTable<S> {
         self.fields
     }
 
-    /// The first Real scalar of causality `causality` (Input, or Output with the state
-    /// derivatives) in `vars` that is NaN
+    /// The first Real scalar of causality `causality` (Input or Output) in `vars` that is NaN
     /// or infinite: its field's name and its value. Checked at every step, so the common case
     /// (all finite) is one pass of loads and integer ands of `is_finite` (an exponent test),
     /// without a branch per value and without the chain of floating-point additions (four
