@@ -3,6 +3,9 @@
 //! (`fmi2GetReal` of each state and `der(...)` variable, in the description's order), in
 //! Continuous-Time Mode and after `fmi2Terminate`, with and without the shift linkage.
 
+#[allow(dead_code)] // the helpers are shared with tests/api.rs; only the callbacks are used here
+mod common;
+
 use std::ffi::CString;
 use std::ptr;
 
@@ -51,13 +54,7 @@ fn states_and_derivatives_read_as_their_variables_read() {
     let states: Vec<&str> = e.states.iter().map(|(s, _)| *s).collect();
     let ders: Vec<&str> = e.states.iter().map(|(_, d)| *d).collect();
     let n = states.len();
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    };
+    let cb = common::callbacks(false);
     let guid = CString::new(cone().guid()).expect("a GUID without NUL");
     // PhysicalSignal (X stays 0) and ConservingPort pushed by F_S = 100 N.
     for (linkage, x_link) in [(1, 0.0), (2, 1e-3)] {
@@ -69,7 +66,7 @@ fn states_and_derivatives_read_as_their_variables_read() {
                 fmi2Type_fmi2ModelExchange,
                 guid.as_ptr(),
                 ptr::null(),
-                &cb,
+                &*cb,
                 0,
                 0,
             );

@@ -37,14 +37,28 @@ static void expect(const char *what, fmi2Status got, fmi2Status want) {
 
 static fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
 
+/* An instance of `type`, counted as a failure when there is none. */
+static fmi2Component instantiate(const char *name, fmi2Type type, const char *guid, fmi2Boolean logging) {
+    fmi2Component c = fmi2Instantiate(name, type, guid, "file:///tmp", &callbacks, fmi2False, logging);
+    if (!c) {
+        fprintf(stderr, "fmi2Instantiate(%s, type %d) failed\n", name, type);
+        failures++;
+    }
+    return c;
+}
+
+/* The serialized form of `state` (malloc'd, its size in `*size`). */
+static fmi2Byte *serialized(fmi2Component c, fmi2FMUstate state, size_t *size) {
+    expect("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSize(c, state, size), 0);
+    fmi2Byte *bytes = malloc(*size);
+    expect("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, state, bytes, *size), 0);
+    return bytes;
+}
+
 /* Runs one model: `bad_vr` gets `bad` to provoke an initialization error. */
 static void scenario(const char *guid, const char *name, fmi2ValueReference bad_vr, fmi2Real bad) {
-    fmi2Component c = fmi2Instantiate(name, fmi2CoSimulation, guid, "file:///tmp", &callbacks, fmi2False, fmi2True);
-    if (!c) {
-        fprintf(stderr, "fmi2Instantiate(%s) failed\n", name);
-        failures++;
-        return;
-    }
+    fmi2Component c = instantiate(name, fmi2CoSimulation, guid, fmi2True);
+    if (!c) return;
     const char *categories[] = {"logEvents", "logAll"};
     expect("fmi2SetDebugLogging", fmi2SetDebugLogging(c, 1, 2, categories), 0);
     expect("fmi2SetupExperiment", fmi2SetupExperiment(c, 1, 1e-6, 0.0, 0, 0.0), 0);
@@ -62,9 +76,7 @@ static void scenario(const char *guid, const char *name, fmi2ValueReference bad_
     for (int k = 0; k < 50; k++, t += h) expect("fmi2DoStep", fmi2DoStep(c, t, h, 1), 0);
     expect("fmi2GetFMUstate (reuse)", fmi2GetFMUstate(c, &state), 0);
     size_t size = 0;
-    expect("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSize(c, state, &size), 0);
-    fmi2Byte *bytes = malloc(size);
-    expect("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, state, bytes, size), 0);
+    fmi2Byte *bytes = serialized(c, state, &size);
     expect("fmi2DeSerializeFMUstate", fmi2DeSerializeFMUstate(c, bytes, size, &copy), 0);
     expect("fmi2DeSerializeFMUstate (reuse)", fmi2DeSerializeFMUstate(c, bytes, size, &copy), 0);
     bytes[size / 2] ^= 1;
@@ -100,12 +112,8 @@ static void scenario(const char *guid, const char *name, fmi2ValueReference bad_
  * its domain (the lock), an FMU state taken, serialized, deserialized and restored on the way,
  * then terminate and free. */
 static void exchange_scenario(const char *guid, const char *name, size_t nx, size_t nz) {
-    fmi2Component c = fmi2Instantiate(name, fmi2ModelExchange, guid, "file:///tmp", &callbacks, fmi2False, fmi2False);
-    if (!c) {
-        fprintf(stderr, "fmi2Instantiate(%s, fmi2ModelExchange) failed\n", name);
-        failures++;
-        return;
-    }
+    fmi2Component c = instantiate(name, fmi2ModelExchange, guid, fmi2False);
+    if (!c) return;
     double *x = calloc(nx, sizeof *x), *dx = calloc(nx, sizeof *dx), *nominal = calloc(nx, sizeof *nominal);
     double *z = calloc(nz, sizeof *z), *z_old = calloc(nz, sizeof *z_old);
     fmi2EventInfo info;
@@ -142,9 +150,7 @@ static void exchange_scenario(const char *guid, const char *name, size_t nx, siz
         if (k == 100) {
             expect("fmi2GetFMUstate", fmi2GetFMUstate(c, &state), 0);
             size_t size = 0;
-            expect("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSize(c, state, &size), 0);
-            fmi2Byte *bytes = malloc(size);
-            expect("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, state, bytes, size), 0);
+            fmi2Byte *bytes = serialized(c, state, &size);
             expect("fmi2DeSerializeFMUstate (reuse)", fmi2DeSerializeFMUstate(c, bytes, size, &state), 0);
             free(bytes);
             expect("fmi2SetFMUstate", fmi2SetFMUstate(c, state), 0);
