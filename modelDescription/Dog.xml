@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Dog" guid="{54db36fc-89b0-5128-b741-75bbf0dd2c6d}" description="Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Dog" guid="{ca9fbfd2-582e-55ba-88b9-ccc1049163a7}" description="Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="12">
+  <ModelExchange modelIdentifier="Dog" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="Dog" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -58,6 +59,12 @@
       <BaseUnit kg="1" m="2" s="-2" K="-1"/>
       <DisplayUnit name="kJ/K" factor="0.001"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="K/s">
+      <BaseUnit s="-1" K="1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Torque">
@@ -113,6 +120,12 @@
     </SimpleType>
     <SimpleType name="HeatCapacity">
       <Real quantity="HeatCapacity" unit="J/K"/>
+    </SimpleType>
+    <SimpleType name="AngularAcceleration">
+      <Real quantity="AngularAcceleration" unit="rad/s2"/>
+    </SimpleType>
+    <SimpleType name="TemperatureRate">
+      <Real quantity="TemperatureRate" unit="K/s"/>
     </SimpleType>
     <SimpleType name="TorqueTransmissionModel" description="How the dog clutch transmits torque">
       <Enumeration>
@@ -414,25 +427,58 @@
     <ScalarVariable name="v_threshold" valueReference="81" description="Smoothing velocity of the tooth-tooth friction (tanh)" causality="parameter" variability="fixed">
       <Real declaredType="Velocity" unit="m/s" start="0.01"/>
     </ScalarVariable>
+    <ScalarVariable name="x_linkage" valueReference="82" description="Shift linkage position along the engaging direction: the conserving port's continuous state in Model Exchange (0 where S, x_S or a command prescribes the linkage)" causality="local" variability="continuous">
+      <Real declaredType="Length" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(phi_R)" valueReference="83" description="Time derivative of phi_R, the state derivative of Model Exchange (equals w_R)" causality="local" variability="continuous">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" derivative="9"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(phi_H)" valueReference="84" description="Time derivative of phi_H (equals w_H)" causality="local" variability="continuous">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="rpm" derivative="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(w_R)" valueReference="85" description="Angular acceleration of the ring shaft R" causality="local" variability="continuous">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="7"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(w_H)" valueReference="86" description="Angular acceleration of the hub shaft H" causality="local" variability="continuous">
+      <Real declaredType="AngularAcceleration" unit="rad/s2" derivative="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(E_loss)" valueReference="87" description="Time derivative of E_loss: the dissipated power of the current mode" causality="local" variability="continuous">
+      <Real declaredType="Power" unit="W" derivative="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(T)" valueReference="88" description="Time derivative of the temperature T (0 without the thermal port)" causality="local" variability="continuous">
+      <Real declaredType="TemperatureRate" unit="K/s" derivative="21"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x_linkage)" valueReference="89" description="Shift linkage speed along the engaging direction (0 where the linkage is prescribed)" causality="local" variability="continuous">
+      <Real declaredType="Velocity" unit="m/s" derivative="83"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
+      <Unknown index="7" dependencies="7"/>
+      <Unknown index="8" dependencies="8"/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="10" dependencies="10"/>
+      <Unknown index="11" dependencies="7 8"/>
+      <Unknown index="12" dependencies="9 10"/>
+      <Unknown index="13" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="14" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="20" dependencies="20"/>
+      <Unknown index="21" dependencies="21"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="84" dependencies="7"/>
+      <Unknown index="85" dependencies="8"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 20 21 83"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="7"/>
       <Unknown index="8"/>
@@ -449,6 +495,13 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -182,22 +182,18 @@ fn instantiate_offers_model_exchange_where_the_description_does() {
         instantiate_raw(name.as_ptr(), fmu_type, g.as_ptr(), &*cb, false)
     };
     let me = fmi2Type_fmi2ModelExchange;
-    assert!(instantiate(c"api-me-dog", me, &dog).is_null());
-    assert_error_logged(
-        "api-me-dog",
-        "fmi2Instantiate",
-        "fmuType = fmi2ModelExchange: Dog.fmu implements Co-Simulation only",
-    );
     assert!(instantiate(c"api-me-type", 7, &cone).is_null());
     assert_error_logged(
         "api-me-type",
         "fmi2Instantiate",
         "fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)",
     );
-    let c = instantiate(c"api-me-cone", me, &cone);
-    assert!(!c.is_null());
-    // SAFETY: a live instance, not used afterwards.
-    unsafe { lib().fmi2FreeInstance(c) };
+    for (name, guid) in [(c"api-me-cone", &cone), (c"api-me-dog", &dog)] {
+        let c = instantiate(name, me, guid);
+        assert!(!c.is_null());
+        // SAFETY: a live instance, not used afterwards.
+        unsafe { lib().fmi2FreeInstance(c) };
+    }
 }
 
 #[test]

@@ -1111,7 +1111,7 @@ fn me_expectation(f: Fun, st: St) -> (fmi2Status, String) {
         | Fun::GetNominalsOfContinuousStates
             if st == St::Error =>
         {
-            (ERROR, "cannot be computed yet: J_B (NaN)")
+            (ERROR, "cannot be computed yet: J_")
         }
         _ => (OK, ""),
     };
@@ -1155,11 +1155,9 @@ fn every_function_in_every_state_of_a_model_exchange_instance() {
         "every_function_in_every_state_of_a_model_exchange_instance: {calls} calls: \
          {by_outcome:?}"
     );
-    assert_eq!(
-        calls,
-        FUNS.len() * REACHABLE_ME.len(),
-        "one model offers Model Exchange"
-    );
+    let models = MODELS.iter().filter(|m| m.exchange().is_some()).count();
+    assert_eq!(models, MODELS.len(), "every model offers Model Exchange");
+    assert_eq!(calls, models * FUNS.len() * REACHABLE_ME.len());
     assert!(by_outcome["OK"] > 100, "{by_outcome:?}");
 }
 

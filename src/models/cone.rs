@@ -186,7 +186,7 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
     },
     exchange: Some(ExchangeInfo {
         // The state vector's order (PHI_B .. TEMP), then the linkage position
-        // (`running::System::LINKAGE_STATE`).
+        // (`running::System::linkage_state`).
         states: &[
             ("phi_B", "der(phi_B)"),
             ("phi_F", "der(phi_F)"),
@@ -251,7 +251,7 @@ const _: () = assert!(matches!(
 ));
 // The shift linkage position is no integrator state: it follows its exact trajectory
 // (`Clutch::linkage_path`, physics::linkage). In Model Exchange it is the seventh state,
-// which the importer integrates (`running::System::LINKAGE_STATE`).
+// which the importer integrates (`running::System::linkage_state`).
 
 /// Friction coefficients by friction model (docs/design/cone.md section 4), tables validated.
 // The 2-D table makes one variant large (about 2 kB); boxing it would put the model state on
@@ -658,6 +658,12 @@ impl Clutch {
     fn required_torque(&self) -> f64 {
         self.p.shafts.required_torque(self.u.tau_b, self.u.tau_f)
     }
+
+    /// The linkage speed along the engaging direction at `t` on its trajectory.
+    fn x_e_rate(&self, t: f64) -> f64 {
+        let (t0, path) = &self.linkage_path;
+        path.speed(t - t0)
+    }
 }
 
 impl Rhs<NX> for Clutch {
@@ -722,10 +728,6 @@ impl HeldInputs<NX> for Clutch {
     fn x_e(&self, t: f64) -> f64 {
         let (t0, path) = &self.linkage_path;
         path.position(t - t0)
-    }
-    fn x_e_rate(&self, t: f64) -> f64 {
-        let (t0, path) = &self.linkage_path;
-        path.speed(t - t0)
     }
     /// Starts the linkage's exact trajectory anew at `(t, x_e)` with the present force and
     /// contact state (`x_e` from the trajectory so far, taken before they changed).
@@ -974,10 +976,19 @@ impl System<NX> for Clutch {
         Inputs::new(v)
     }
 
-    const LINKAGE_STATE: bool = true;
+    /// The output `X`: `dir` times the position along the engaging direction.
+    fn linkage_state(&self, t: f64) -> f64 {
+        self.p.linkage.map_or(0.0, |l| l.dir * self.x_e(t))
+    }
 
-    fn linkage_direction(&self) -> f64 {
-        self.p.linkage.map_or(1.0, |l| l.dir)
+    fn linkage_rate(&self, t: f64) -> f64 {
+        self.p.linkage.map_or(0.0, |l| l.dir * self.x_e_rate(t))
+    }
+
+    fn set_linkage_state(&mut self, t: f64, value: f64) {
+        if let Some(l) = self.p.linkage {
+            self.restart_linkage(t, l.dir * value);
+        }
     }
 
     /// The discrete state at the start follows from the parameters and inputs: the linkage
@@ -1021,7 +1032,7 @@ impl System<NX> for Clutch {
         v.der_w_F = dx[W_F];
         v.der_E_loss = dx[E_LOSS];
         v.der_T = dx[TEMP];
-        v.der_X = self.p.linkage.map_or(0.0, |l| l.dir * self.x_e_rate(t));
+        v.der_X = self.linkage_rate(t);
     }
 }
 

@@ -50,13 +50,22 @@ pub trait System<const N: usize>: HeldInputs<N> {
     /// time of the state it belongs to.
     fn install(&mut self, discrete: &Self::Discrete, t: f64) -> Result<(), String>;
     /// Model Exchange: the shift linkage's position is one more continuous state, after the
-    /// integrator's `N` (the output `X`, `direction` times the position `x_e` along the
-    /// engaging direction; 0, and constant, in a configuration without a linkage). In
-    /// Co-Simulation the linkage follows its exact trajectory instead.
-    const LINKAGE_STATE: bool = false;
-    /// The sign between the linkage state and `x_e` (`x_e = direction * X`).
-    fn linkage_direction(&self) -> f64 {
-        1.0
+    /// integrator's `N`, in the coordinates of its variable; 0, and constant, where the
+    /// configuration has no linkage moving by its own dynamics (the default). In Co-Simulation
+    /// the linkage follows its exact trajectory instead.
+    fn linkage_state(&self, t: f64) -> f64 {
+        let _ = t;
+        0.0
+    }
+    /// The linkage state's rate at `t` (the linkage speed).
+    fn linkage_rate(&self, t: f64) -> f64 {
+        let _ = t;
+        0.0
+    }
+    /// The importer's value of the linkage state at `t`: its trajectory starts there (nothing
+    /// without a linkage).
+    fn set_linkage_state(&mut self, t: f64, value: f64) {
+        let _ = (t, value);
     }
 }
 
@@ -178,19 +187,14 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
 
     fn states(&self, x: &mut [f64]) {
         x[..N].copy_from_slice(&self.x);
-        if S::LINKAGE_STATE {
-            x[N] = self.sys.linkage_direction() * self.sys.x_e(self.t);
-        }
+        x[N] = self.sys.linkage_state(self.t);
     }
 
     /// The linkage position set starts its trajectory there (at rest where there is no
     /// linkage), so that the right-hand side and the indicators see it at the time set.
     fn set_states(&mut self, x: &[f64]) {
         self.x.copy_from_slice(&x[..N]);
-        if S::LINKAGE_STATE {
-            let x_e = self.sys.linkage_direction() * x[N];
-            self.sys.restart_linkage(self.t, x_e);
-        }
+        self.sys.set_linkage_state(self.t, x[N]);
         self.settled = None;
     }
 
@@ -198,9 +202,7 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
         let mut d = [0.0; N];
         self.sys.derivatives(self.t, &self.x, &mut d);
         dx[..N].copy_from_slice(&d);
-        if S::LINKAGE_STATE {
-            dx[N] = self.sys.linkage_direction() * self.sys.x_e_rate(self.t);
-        }
+        dx[N] = self.sys.linkage_rate(self.t);
     }
 
     /// Ours hold while non-negative and signal an event once negative
@@ -234,9 +236,7 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
                 1.0
             };
         }
-        if S::LINKAGE_STATE {
-            out[N] = LINKAGE_NOMINAL;
-        }
+        out[N] = LINKAGE_NOMINAL;
     }
 
     /// **\[decision\]** When the event iteration does not settle, the chatter guard chooses the

@@ -334,11 +334,6 @@ pub trait HeldInputs<const N: usize>: Hybrid<N> {
     fn restart_linkage(&mut self, t: f64, x_e: f64) {
         let _ = (t, x_e);
     }
-    /// The linkage speed `dx_e/dt` at `t` on its trajectory (0 without a linkage).
-    fn x_e_rate(&self, t: f64) -> f64 {
-        let _ = t;
-        0.0
-    }
 }
 
 #[cfg(test)]

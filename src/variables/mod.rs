@@ -141,6 +141,11 @@ impl Meta {
             name: None,
         }
     }
+    /// A local Real variable of the given quantity: computed by the model, not an output (a
+    /// continuous state of Model Exchange).
+    pub const fn local(q: &'static Quantity) -> Meta {
+        Meta::new(Causality::Local, Variability::Continuous, real(q))
+    }
     /// The time derivative of a continuous state, named `name` (`der(<state>)`, FMI 2.0
     /// section 2.2.7): a local Real variable of the given quantity.
     pub const fn derivative(name: &'static str, q: &'static Quantity) -> Meta {

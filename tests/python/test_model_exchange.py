@@ -1,4 +1,4 @@
-"""fmu/Cone.fmu in Model Exchange: fmpy's solvers integrate the Cone's states, and the clutch
+"""fmu/Cone.fmu and fmu/Dog.fmu in Model Exchange: fmpy's solvers integrate the clutches' states, and
 decides its mode at the events its indicators signal (README "Model Exchange").
 
 Expected values are the closed forms of docs/design/cone.md (conftest.cone_lock) and, where the
@@ -29,6 +29,9 @@ from conftest import cone_lock, fmu_defaults
 from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F5_INPUTS, F5_PARAMS, f1_exact,
                                   f5_exact)
 from test_cone_configurations import LINKAGE_PARAMS, linkage_push
+from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, PORT_PARAMS, PUSH,
+                                 PUSH_TL, SLIP_CASES, SLIP_DPHI0, SLIP_TORQUES, SLIP_X, TM_PARAMS,
+                                 TM_TE, TM_TORQUES, slip_exact)
 
 OUTPUTS = ["w_B", "w_F", "w", "E_loss", "T", "tau", "mode", "locked", "P_loss", "der(w_B)",
            "der(E_loss)"]
@@ -247,10 +250,106 @@ def test_the_shift_linkage_pushes_the_cone_in_at_the_closed_form(cone_fmu_path, 
     assert abs(r["F_N"][-1] - 100.0) < 1e-3 and r["locked"][-1]
 
 
-def test_the_dog_offers_co_simulation_only(dog_fmu_path):
-    md = fmpy.read_model_description(str(dog_fmu_path))
-    assert md.modelExchange is None and md.coSimulation is not None
-    cone = fmpy.read_model_description(str(dog_fmu_path).replace("Dog", "Cone"))
-    assert cone.modelExchange is not None and cone.numberOfEventIndicators == 12
-    states = [d.variable.derivative.name for d in cone.derivatives]
-    assert states == ["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T", "X"]
+# ---------------------------------------------------------------------------------------------
+# Dog.fmu: the two-mode, friction-approximation and modal models (the backlash model has no
+# Model Exchange form yet)
+
+DOG_NAMES = ("tau_R", "tau_H", "S", "x_S", "F_S", "Q_T")
+DOG_OUTPUTS = ["w_R", "w_H", "w", "phi_R", "phi_H", "E_loss", "T", "X", "mode", "engaged",
+               "locked", "tau"]
+
+
+def dog_inputs(values):
+    table = np.zeros(2, dtype=[("time", np.float64)] + [(n, np.float64) for n in DOG_NAMES])
+    table["time"] = [0.0, 1.0]
+    for name in DOG_NAMES:
+        table[name] = values.get(name, 0.0)
+    return table
+
+
+def simulate_dog_me(fmu, params, inputs, stop, h=1e-3, **options):
+    return fmpy.simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="CVode",
+                             start_values=params, input=dog_inputs(inputs), stop_time=stop,
+                             output_interval=h, relative_tolerance=1e-10, output=DOG_OUTPUTS,
+                             **options)
+
+
+def test_dog_two_mode_engages_at_the_speed_threshold(dog_fmu_path):
+    # The command from the start, the shafts 10 rad/s apart closing at 35 rad/s^2: engaged
+    # where |w| reaches w_threshold, t_e = (10 - w_threshold) / 35 (test_dog_acceptance.py),
+    # the speeds merged with the angular momentum kept.
+    r = simulate_dog_me(dog_fmu_path, TM_PARAMS, dict(TM_TORQUES, S=1.0), 0.5)
+    k = int(np.argmax(r["engaged"]))
+    assert r["engaged"][k] and abs(r["time"][k] - TM_TE) < 1e-9, r["time"][k]
+    assert r["time"][k - 1] == r["time"][k], "the event's two rows"
+    w_r, w_h = r["w_R"][k - 1], r["w_H"][k - 1]
+    merged = (J_R_DOG * w_r + J_H_DOG * w_h) / (J_R_DOG + J_H_DOG)
+    assert r["w_R"][k] == pytest.approx(merged, rel=1e-12) and r["w_R"][k] == r["w_H"][k]
+    # Free before it at -20 and 15 rad/s^2 (exact for CVode to its tolerance).
+    t = r["time"][:k]
+    assert np.allclose(r["w_R"][:k], 100.0 - 20.0 * t, rtol=1e-8, atol=0)
+
+
+@pytest.mark.parametrize("case", sorted(SLIP_CASES))
+def test_dog_friction_approximation_slips_then_locks_at_the_closed_form(dog_fmu_path, case):
+    wr0, wh0, *_ = SLIP_CASES[case]
+    params = dict(FCA_PARAMS, w_R_start=wr0, w_H_start=wh0, delta_phi_start=SLIP_DPHI0)
+    r = simulate_dog_me(dog_fmu_path, params, dict(SLIP_TORQUES, x_S=SLIP_X), 0.5,
+                        record_events=False)
+    ex = slip_exact(r["time"], case)
+    for name in ("w_R", "w_H", "phi_R", "phi_H", "E_loss"):
+        scale = max(1.0, np.max(np.abs(ex[name])))
+        err = np.max(np.abs(r[name] - ex[name]))
+        assert err <= 1e-7 * scale, f"{case} {name}: {err:.3e}"
+    assert np.allclose(r["X"], SLIP_X, rtol=1e-15, atol=0), "x_S prescribes the linkage"
+
+
+def test_dog_conserving_port_push_engages_and_locks_at_the_closed_form(dog_fmu_path):
+    # The linkage (the state x_linkage) travels at F_S / b to the teeth, the torque limit
+    # follows the overlap, and the slip reaches zero at PUSH_TL (test_dog_acceptance.py); then
+    # both shafts turn at 100 / 3 rad/s.
+    r = simulate_dog_me(dog_fmu_path, PORT_PARAMS, dict(F_S=PUSH), 0.12, h=1e-4)
+    k = int(np.argmax(r["locked"]))
+    assert r["locked"][k] and abs(r["time"][k] - PUSH_TL) < 1e-8, (r["time"][k], PUSH_TL)
+    assert r["w_R"][-1] == pytest.approx(100.0 / 3.0, rel=1e-8)
+    assert r["w_H"][-1] == pytest.approx(100.0 / 3.0, rel=1e-8)
+
+
+def test_dog_modal_model_matches_co_simulation(dog_fmu_path):
+    # Blocked until the speeds are close, then engaged (test_dog_dynamic.py); no closed form
+    # for the whole run: against Co-Simulation at the same tolerance.
+    params = dict(torque_transmission_model=4, w_R_start=100.0, w_H_start=90.0)
+    inputs = dict(tau_H=2.0, F_S=100.0)
+    common = dict(start_values=params, input=dog_inputs(inputs), stop_time=0.1,
+                  output_interval=1e-3, relative_tolerance=1e-10, output=DOG_OUTPUTS)
+    cs = fmpy.simulate_fmu(str(dog_fmu_path), **common)
+    me = fmpy.simulate_fmu(str(dog_fmu_path), fmi_type="ModelExchange", solver="CVode",
+                           record_events=False, **common)
+    assert np.array_equal(cs["mode"], me["mode"])
+    assert {0, 2, 3} <= set(cs["mode"]), set(cs["mode"])
+    for name in ("w_R", "w_H", "X"):
+        scale = max(1e-3, np.max(np.abs(cs[name])))
+        err = np.max(np.abs(me[name] - cs[name]))
+        assert err <= 1e-7 * scale, f"{name}: {err:.3e}"
+
+
+def test_the_dog_backlash_model_is_refused_with_a_message(dog_fmu_path):
+    log = []
+
+    def logger(_env, _instance, status, category, message):
+        log.append(message.decode())
+
+    with pytest.raises(Exception):
+        fmpy.simulate_fmu(str(dog_fmu_path), fmi_type="ModelExchange",
+                          start_values=dict(torque_transmission_model=3), logger=logger)
+    assert any("fmi2ExitInitializationMode: this configuration has no Model Exchange form; use "
+               "Co-Simulation" in m for m in log), log
+
+
+def test_both_fmus_declare_their_states(cone_fmu_path, dog_fmu_path):
+    for fmu, states in ((cone_fmu_path, ["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T", "X"]),
+                        (dog_fmu_path, ["phi_R", "phi_H", "w_R", "w_H", "E_loss", "T",
+                                        "x_linkage"])):
+        md = fmpy.read_model_description(str(fmu))
+        assert md.modelExchange is not None and md.numberOfEventIndicators == 12
+        assert [d.variable.derivative.name for d in md.derivatives] == states

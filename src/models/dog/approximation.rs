@@ -27,7 +27,7 @@ use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::port::{ConservingPort, teeth_name};
-use super::{DogVariables, Geometry, shafts, start_speeds};
+use super::{DogVariables, Geometry, shafts, start_speeds, write_rates};
 use crate::models::friction_clutch::{self, FrictionClutch};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::{self, *};
@@ -647,6 +647,24 @@ impl System<NX> for Clutch {
         v.P_loss = if locked { 0.0 } else { (q.w * q.tau_max).abs() };
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
+        let linkage = (self.linkage_state(t), self.linkage_rate(t));
+        write_rates(self, t, x, v, linkage);
+    }
+
+    /// The conserving port's linkage position (0 where `x_S` prescribes it).
+    fn linkage_state(&self, t: f64) -> f64 {
+        self.p.port.map_or(0.0, |_| self.x_e(t))
+    }
+
+    fn linkage_rate(&self, t: f64) -> f64 {
+        let (t0, path) = &self.linkage_path;
+        self.p.port.map_or(0.0, |_| path.speed(t - t0))
+    }
+
+    fn set_linkage_state(&mut self, t: f64, value: f64) {
+        if self.p.port.is_some() {
+            self.restart_linkage(t, value);
+        }
     }
 }
 

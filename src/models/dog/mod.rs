@@ -15,8 +15,10 @@ mod port;
 pub mod two_mode;
 
 use crate::instance::{Experiment, Model};
-use crate::model_description::{DefaultExperiment, Description, ModelInfo};
+use crate::integrator::{MAX_INDICATORS, Rhs};
+use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
 use crate::model_variables;
+use crate::models::friction_clutch;
 use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
 use crate::variables::{EnumType, Meta, Num};
@@ -245,17 +247,71 @@ model_variables! {
         w_tol: f64 = 0.001, Meta::parameter(&ANGULAR_VELOCITY);
         /// Smoothing velocity of the tooth-tooth friction (tanh)
         v_threshold: f64 = 0.01, Meta::parameter(&VELOCITY);
+
+        /// Shift linkage position along the engaging direction: the conserving port's continuous state in Model Exchange (0 where S, x_S or a command prescribes the linkage)
+        x_linkage: f64 = 0.0, Meta::local(&LENGTH);
+        /// Time derivative of phi_R, the state derivative of Model Exchange (equals w_R)
+        der_phi_R: f64 = 0.0, Meta::derivative("der(phi_R)", &ANGULAR_VELOCITY);
+        /// Time derivative of phi_H (equals w_H)
+        der_phi_H: f64 = 0.0, Meta::derivative("der(phi_H)", &ANGULAR_VELOCITY);
+        /// Angular acceleration of the ring shaft R
+        der_w_R: f64 = 0.0, Meta::derivative("der(w_R)", &ANGULAR_ACCELERATION);
+        /// Angular acceleration of the hub shaft H
+        der_w_H: f64 = 0.0, Meta::derivative("der(w_H)", &ANGULAR_ACCELERATION);
+        /// Time derivative of E_loss: the dissipated power of the current mode
+        der_E_loss: f64 = 0.0, Meta::derivative("der(E_loss)", &POWER);
+        /// Time derivative of the temperature T (0 without the thermal port)
+        der_T: f64 = 0.0, Meta::derivative("der(T)", &TEMPERATURE_RATE);
+        /// Shift linkage speed along the engaging direction (0 where the linkage is prescribed)
+        der_x_linkage: f64 = 0.0, Meta::derivative("der(x_linkage)", &VELOCITY);
     }
 }
 
 static INFO: ModelInfo<DogVariables> = ModelInfo {
     identifier: "Dog",
     name: "Dog",
-    guid: "{54db36fc-89b0-5128-b741-75bbf0dd2c6d}",
+    guid: "{ca9fbfd2-582e-55ba-88b9-ccc1049163a7}",
     description: "Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: DogVariables::FIELDS,
-    exchange: None,
+    exchange: Some(ExchangeInfo {
+        // The state vector of the three models integrated by Dormand-Prince (PHI_R .. TEMP),
+        // then the linkage position (`running::System::linkage_state`).
+        states: &[
+            ("phi_R", "der(phi_R)"),
+            ("phi_H", "der(phi_H)"),
+            ("w_R", "der(w_R)"),
+            ("w_H", "der(w_H)"),
+            ("E_loss", "der(E_loss)"),
+            ("T", "der(T)"),
+            ("x_linkage", "der(x_linkage)"),
+        ],
+        event_indicators: MAX_INDICATORS,
+        dependencies: &[
+            ("w_R", &["w_R"]),
+            ("w_H", &["w_H"]),
+            ("phi_R", &["phi_R"]),
+            ("phi_H", &["phi_H"]),
+            ("w", &["w_R", "w_H"]),
+            ("dphi", &["phi_R", "phi_H"]),
+            ("tau", ALL_KNOWNS),
+            ("X", ALL_KNOWNS),
+            ("engaged", ALL_KNOWNS),
+            ("locked", ALL_KNOWNS),
+            ("mode", ALL_KNOWNS),
+            ("F_linkage", ALL_KNOWNS),
+            ("P_loss", ALL_KNOWNS),
+            ("E_loss", &["E_loss"]),
+            ("T", &["T"]),
+            ("der(phi_R)", &["w_R"]),
+            ("der(phi_H)", &["w_H"]),
+            ("der(w_R)", ALL_KNOWNS),
+            ("der(w_H)", ALL_KNOWNS),
+            ("der(E_loss)", ALL_KNOWNS),
+            ("der(T)", ALL_KNOWNS),
+            ("der(x_linkage)", ALL_KNOWNS),
+        ],
+    }),
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 0.1,
@@ -264,8 +320,47 @@ static INFO: ModelInfo<DogVariables> = ModelInfo {
     },
 };
 
+/// What the Dog's torque, modes and rates may depend on in Model Exchange, across its four
+/// models: every input and every state (a superset, as the standard allows).
+const ALL_KNOWNS: &[&str] = &[
+    "tau_R",
+    "tau_H",
+    "S",
+    "x_S",
+    "F_S",
+    "Q_T",
+    "phi_R",
+    "phi_H",
+    "w_R",
+    "w_H",
+    "E_loss",
+    "T",
+    "x_linkage",
+];
+
 static DESCRIPTION: std::sync::LazyLock<Description<DogVariables>> =
     std::sync::LazyLock::new(|| Description::new(&INFO));
+
+/// Writes the state derivatives of a model integrated by Dormand-Prince (its state layout
+/// `PHI_R .. TEMP`, the Cone's) and the linkage state and its rate (`linkage`) into `v`.
+fn write_rates<S: Rhs<6>>(
+    sys: &S,
+    t: f64,
+    x: &[f64; 6],
+    v: &mut DogVariables,
+    linkage: (f64, f64),
+) {
+    let (phi_r, phi_h, w_r, w_h, e_loss, temp) = friction_clutch::SHAFT_STATE;
+    let mut dx = [0.0; 6];
+    sys.derivatives(t, x, &mut dx);
+    v.der_phi_R = dx[phi_r];
+    v.der_phi_H = dx[phi_h];
+    v.der_w_R = dx[w_r];
+    v.der_w_H = dx[w_h];
+    v.der_E_loss = dx[e_loss];
+    v.der_T = dx[temp];
+    (v.x_linkage, v.der_x_linkage) = linkage;
+}
 
 /// The two shafts of `v`, checked.
 fn shafts(v: &DogVariables) -> Result<Shafts, String> {

@@ -28,6 +28,7 @@ use crate::physics::shafts::Shafts;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
+use super::write_rates;
 use super::{DogVariables, Geometry, shafts, start_speeds};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::*;
@@ -37,7 +38,10 @@ const PHI_H: usize = 1;
 const W_R: usize = 2;
 const W_H: usize = 3;
 const E_LOSS: usize = 4;
-const NX: usize = 5;
+/// The temperature: constant (no thermal mass), a state so that the Dog's models share one
+/// state layout in Model Exchange.
+const TEMP: usize = 5;
+const NX: usize = 6;
 
 /// The linkage of each mode: its friction and the stops that can touch it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -348,6 +352,7 @@ impl Rhs<NX> for Clutch {
         dx[PHI_R] = x[W_R];
         dx[PHI_H] = x[W_H];
         dx[E_LOSS] = 0.0;
+        dx[TEMP] = 0.0;
     }
 }
 
@@ -444,6 +449,7 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dyn
     let rtol = experiment.tolerance;
     let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
     let x_e0 = p.geometry.dir * v.delta_p_start;
+    let temp = finite("temperature_start", v.temperature_start)?;
     Ok(Simulation {
         sys: Clutch {
             p,
@@ -458,11 +464,11 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dyn
             linkage_path: (experiment.start_time, Trajectory::at_rest(x_e0)),
         },
         t: experiment.start_time,
-        x: [0.0, phi_h, w_r, w_h, 0.0],
+        x: [0.0, phi_h, w_r, w_h, 0.0, temp],
         solver: Dopri5::new(
             rtol,
-            [0.0, 0.0, w_tol, w_tol, e_tol],
-            [false, false, true, true, true],
+            [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
+            [false, false, true, true, true, false],
         ),
         settled: None,
     })
@@ -515,6 +521,19 @@ impl System<NX> for Clutch {
         v.F_linkage = self.stop_force(t);
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
-        v.T = v.temperature_start;
+        v.T = x[TEMP];
+        write_rates(self, t, x, v, (self.x_e(t), self.v_e(t)));
+    }
+
+    fn linkage_state(&self, t: f64) -> f64 {
+        self.x_e(t)
+    }
+
+    fn linkage_rate(&self, t: f64) -> f64 {
+        self.v_e(t)
+    }
+
+    fn set_linkage_state(&mut self, t: f64, value: f64) {
+        self.restart_linkage(t, value);
     }
 }

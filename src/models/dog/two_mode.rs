@@ -14,6 +14,7 @@ use crate::integrator::{
 use crate::physics::shafts::{Motion, Shafts};
 use serde::{Deserialize, Serialize};
 
+use super::write_rates;
 use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shafts, start_speeds};
 use crate::models::friction_clutch;
 use crate::models::running::{self, System};
@@ -24,10 +25,13 @@ const PHI_H: usize = 1;
 const W_R: usize = 2;
 const W_H: usize = 3;
 const E_LOSS: usize = 4;
-const NX: usize = 5;
+/// The temperature: constant (no thermal mass), a state so that the Dog's models share one
+/// state layout in Model Exchange.
+const TEMP: usize = 5;
+const NX: usize = 6;
 const _: () = assert!(matches!(
     friction_clutch::SHAFT_STATE,
-    (PHI_R, PHI_H, W_R, W_H, E_LOSS, _)
+    (PHI_R, PHI_H, W_R, W_H, E_LOSS, TEMP)
 ));
 
 /// How the engagement is commanded.
@@ -139,6 +143,7 @@ impl Rhs<NX> for Clutch {
         dx[PHI_R] = x[W_R];
         dx[PHI_H] = x[W_H];
         dx[E_LOSS] = 0.0;
+        dx[TEMP] = 0.0;
     }
 }
 
@@ -209,6 +214,7 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Two
     let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
     let rtol = experiment.tolerance;
     let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    let temp = p.temperature_start;
     Ok(Simulation {
         sys: Clutch {
             p,
@@ -217,11 +223,11 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Two
             side: 1.0,
         },
         t: experiment.start_time,
-        x: [0.0, phi_h, w_r, w_h, 0.0],
+        x: [0.0, phi_h, w_r, w_h, 0.0, temp],
         solver: Dopri5::new(
             rtol,
-            [0.0, 0.0, w_tol, w_tol, e_tol],
-            [false, false, true, true, true],
+            [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
+            [false, false, true, true, true, false],
         ),
         settled: None,
     })
@@ -258,7 +264,7 @@ impl System<NX> for Clutch {
         Inputs::new(v)
     }
 
-    fn write_outputs(&self, _t: f64, x: &[f64; NX], v: &mut DogVariables) {
+    fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
         v.w_R = x[W_R];
         v.w_H = x[W_H];
         v.phi_R = x[PHI_R];
@@ -281,6 +287,7 @@ impl System<NX> for Clutch {
         v.F_linkage = 0.0;
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
-        v.T = self.p.temperature_start;
+        v.T = x[TEMP];
+        write_rates(self, t, x, v, (0.0, 0.0));
     }
 }

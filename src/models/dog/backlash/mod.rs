@@ -806,6 +806,15 @@ impl Running<DogVariables> for DynamicBacklash {
             Mode::Engaged { regime, .. } => self.p.law.damper_power(regime, s.rel),
             _ => 0.0,
         };
+        // The state derivatives (this model has no Model Exchange form; they are written for
+        // Co-Simulation's readers): the shafts under the external and contact torques, the
+        // dissipated power, the linkage's speed where it moves by its own dynamics.
+        v.der_phi_R = v.w_R;
+        v.der_phi_H = v.w_H;
+        v.der_w_R = (self.u.tau_r - tau) / j_r;
+        v.der_w_H = (self.u.tau_h + tau) / j_h;
+        v.der_T = 0.0;
+        (v.x_linkage, v.der_x_linkage) = (0.0, 0.0);
         (v.F_linkage, v.P_loss) = match &self.p.port {
             None => (0.0, damper),
             Some(port) => {
@@ -819,9 +828,11 @@ impl Running<DogVariables> for DynamicBacklash {
                 let v_e = linkage.velocity_with(stop, x_e, f, friction, None);
                 let f_stop = stop.map_or(0.0, |i| linkage.stop_force_at(i, x_e, v_e));
                 let f_tooth = friction.at(v_e);
+                (v.x_linkage, v.der_x_linkage) = (x_e, v_e);
                 (f_stop + f_tooth, damper + f_tooth * v_e)
             }
         };
+        v.der_E_loss = v.P_loss;
         v.E_loss = s.e_loss;
         v.T = v.temperature_start;
     }
