@@ -227,7 +227,7 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
 
     /// The scales of the integrator's own error weights (absolute tolerance over relative
     /// tolerance: speeds, energy, temperature); 1 for the angles, which it leaves out;
-    /// [`LINKAGE_NOMINAL`] for the linkage.
+    /// `LINKAGE_NOMINAL` (1 mm) for the linkage.
     fn nominals(&self, out: &mut [f64]) {
         for (out, &atol) in out.iter_mut().zip(&self.solver.atol) {
             *out = if atol > 0.0 {

@@ -323,14 +323,14 @@ pub fn page(
          elements beyond the length are ignored.</p>\n",
     );
     table(&mut out, &by(Causality::Parameter), true);
-    let derivatives = by(Causality::Local);
-    if !derivatives.is_empty() {
+    let locals = by(Causality::Local);
+    if !locals.is_empty() {
         out.push_str(
-            "<h2>State derivatives</h2>\n<p>Local variables: the time derivatives of the \
-             continuous states that a Model Exchange importer integrates, readable in both \
-             interfaces.</p>\n",
+            "<h2>Local variables</h2>\n<p>Computed by the model and readable in both \
+             interfaces: the time derivatives of the continuous states that a Model Exchange \
+             importer integrates, and the states that are no outputs.</p>\n",
         );
-        table(&mut out, &derivatives, false);
+        table(&mut out, &locals, false);
     }
     out.push_str("</body>\n</html>\n");
     Ok(out)
