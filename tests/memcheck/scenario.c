@@ -1,10 +1,12 @@
 /* A full scenario through the FMU's shared library, as an importer written in C drives it, for
  * Valgrind memcheck (scripts/memcheck): both models, instantiate, initialize, step, read,
  * FMU state get/set/serialize/deserialize/free, an error path, reset, re-run, terminate, free;
- * then the Cone in Model Exchange, driven by an explicit Euler loop with its events, through
- * its FMU states. Exits non-zero when a call does not return what the scenario expects.
+ * then both models in Model Exchange, driven by an explicit Euler loop with their events,
+ * through their FMU states. Exits non-zero when a call does not return what the scenario
+ * expects.
  *
- * usage: scenario <library.so> <Cone GUID> <Dog GUID> <Cone bad vr> <Dog bad vr> <Cone nx> <Cone nz>
+ * usage: scenario <library.so> <Cone GUID> <Dog GUID> <Cone bad vr> <Dog bad vr> <nx> <nz>
+ * (nx, nz: the number of continuous states and of event indicators, the same for both)
  */
 #include <stdarg.h>
 #include <stdio.h>
@@ -107,11 +109,11 @@ static void scenario(const char *guid, const char *name, fmi2ValueReference bad_
     fmi2FreeInstance(c);
 }
 
-/* The Cone in Model Exchange with `nx` states and `nz` event indicators: the default
- * engagement by explicit Euler steps of 1 ms, an event update wherever an indicator changed
- * its domain (the lock), an FMU state taken, serialized, deserialized and restored on the way,
- * then terminate and free. */
-static void exchange_scenario(const char *guid, const char *name, size_t nx, size_t nz) {
+/* A model in Model Exchange with `nx` states and `nz` event indicators: its default run by
+ * explicit Euler steps of 1 ms, an event update wherever an indicator changed its domain (at
+ * least `min_events` of them: the Cone's lock), an FMU state taken, serialized, deserialized
+ * and restored on the way, then terminate and free. */
+static void exchange_scenario(const char *guid, const char *name, size_t nx, size_t nz, int min_events) {
     fmi2Component c = instantiate(name, fmi2ModelExchange, guid, fmi2False);
     if (!c) return;
     double *x = calloc(nx, sizeof *x), *dx = calloc(nx, sizeof *dx), *nominal = calloc(nx, sizeof *nominal);
@@ -157,8 +159,8 @@ static void exchange_scenario(const char *guid, const char *name, size_t nx, siz
             expect("fmi2FreeFMUstate", fmi2FreeFMUstate(c, &state), 0);
         }
     }
-    if (events < 1) {
-        fprintf(stderr, "%s: the default engagement locked at no event\n", name);
+    if (events < min_events) {
+        fprintf(stderr, "%s: %d events, expected at least %d\n", name, events, min_events);
         failures++;
     }
     expect("fmi2Terminate", fmi2Terminate(c), 0);
@@ -183,8 +185,11 @@ int main(int argc, char **argv) {
     /* Twice more: anything an instance left behind would now show up three times. */
     scenario(argv[2], "memcheck-cone-2", (fmi2ValueReference)atoi(argv[4]), 0.1);
     scenario(argv[3], "memcheck-dog-2", (fmi2ValueReference)atoi(argv[5]), 0.0);
-    exchange_scenario(argv[2], "memcheck-cone-me", (size_t)atoi(argv[6]), (size_t)atoi(argv[7]));
-    exchange_scenario(argv[2], "memcheck-cone-me-2", (size_t)atoi(argv[6]), (size_t)atoi(argv[7]));
+    size_t nx = (size_t)atoi(argv[6]), nz = (size_t)atoi(argv[7]);
+    exchange_scenario(argv[2], "memcheck-cone-me", nx, nz, 1);
+    exchange_scenario(argv[3], "memcheck-dog-me", nx, nz, 0);
+    exchange_scenario(argv[2], "memcheck-cone-me-2", nx, nz, 1);
+    exchange_scenario(argv[3], "memcheck-dog-me-2", nx, nz, 0);
     /* The library is not unloaded: its model descriptions, computed once per process on first
      * use, are Rust statics, which are never dropped, so after dlclose memcheck would report
      * them as lost although nothing leaks per instance. Loaded, they are still reachable. */
