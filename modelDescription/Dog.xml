@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Dog" guid="{ca9fbfd2-582e-55ba-88b9-ccc1049163a7}" description="Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="12">
+<fmiModelDescription fmiVersion="2.0" modelName="Dog" guid="{cd44510b-4e5c-527e-b0b2-f4065ee3b483}" description="Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: external torques in, speeds and angles out" author="clutch-fmu developers" version="0.1.0" copyright="Copyright (c) 2026 the clutch-fmu developers" license="MIT OR Apache-2.0" generationTool="clutch-fmu 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="12">
   <ModelExchange modelIdentifier="Dog" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="Dog" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -495,6 +495,7 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
+      <Unknown index="83"/>
       <Unknown index="84"/>
       <Unknown index="85"/>
       <Unknown index="86"/>

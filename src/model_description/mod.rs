@@ -153,8 +153,19 @@ fn document<V: Default + 'static>(
             )
         }
     };
-    let mut initial: Vec<usize> = outputs.iter().chain(&derivatives).copied().collect();
+    // FMI 2.0 section 2.2.8: the outputs, the state derivatives and the states (those that are
+    // no outputs, a Model Exchange state kept in a local variable, count too).
+    let states: Vec<usize> = exchange.map_or(Vec::new(), |e| {
+        e.states.iter().map(|(state, _)| index(state)).collect()
+    });
+    let mut initial: Vec<usize> = outputs
+        .iter()
+        .chain(&derivatives)
+        .chain(&states)
+        .copied()
+        .collect();
     initial.sort_unstable();
+    initial.dedup();
     let unknowns = |list: &[usize], deps: &dyn Fn(usize) -> Option<String>| xml::Unknowns {
         unknowns: list
             .iter()

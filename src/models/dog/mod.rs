@@ -270,7 +270,7 @@ model_variables! {
 static INFO: ModelInfo<DogVariables> = ModelInfo {
     identifier: "Dog",
     name: "Dog",
-    guid: "{ca9fbfd2-582e-55ba-88b9-ccc1049163a7}",
+    guid: "{cd44510b-4e5c-527e-b0b2-f4065ee3b483}",
     description: "Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: DogVariables::FIELDS,
