@@ -53,6 +53,7 @@ from distributed import Client, LocalCluster
 from conftest import ROOT, r_eff as conftest_r_eff
 # scripts/ (conftest.py puts it on sys.path)
 from clutch_sweep import SweepError, cluster
+from clutch_sweep.cli import parse_args
 from clutch_sweep.cluster import connect, run_dask
 from clutch_sweep.design import build_design
 from clutch_sweep.plots import display, remove_plots
@@ -345,10 +346,12 @@ def test_bad_range_syntax(cone_md, grid, expected):
 
 
 def test_unreachable_scheduler_is_one_message(monkeypatch):
-    # distributed gives up on an unreachable scheduler after `timeout` seconds with an OSError;
-    # the test stands in for that failure rather than wait for a clock, and checks what the
-    # sweep makes of it (it reads no clock itself).
+    # distributed gives up on an unreachable scheduler after `--timeout` seconds with an
+    # OSError; the test stands in for that failure rather than wait for a clock, and checks what
+    # the sweep makes of it (it reads no clock itself). The patience is the command line's
+    # default, handed to the stand-in and named in the message: nothing waits on it.
     address = "tcp://127.0.0.1:9"
+    args = parse_args(["--scheduler", address])
     seen = {}
 
     def unreachable(scheduler, timeout):
@@ -356,11 +359,10 @@ def test_unreachable_scheduler_is_one_message(monkeypatch):
         raise OSError(f"Timed out trying to connect to {scheduler} after {timeout} s")
 
     monkeypatch.setattr(cluster, "Client", unreachable)
-    # The timeout is only handed to the stand-in and named in the message: nothing waits on it
-    # (300 s, the fixture's patience, rather than a figure a busy machine could miss).
-    with pytest.raises(SweepError, match=f"cannot reach the Dask scheduler at {address} within 300 s"):
-        connect(address, workers=None, timeout=300)
-    assert seen == {"scheduler": address, "timeout": 300}
+    with pytest.raises(SweepError, match=f"cannot reach the Dask scheduler at {address} within "
+                                         f"{args.timeout:g} s"):
+        connect(args.scheduler, args.workers, args.timeout)
+    assert seen == {"scheduler": address, "timeout": args.timeout}
 
 
 def test_cli_error_is_one_message_and_exit_status_2():
