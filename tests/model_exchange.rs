@@ -120,3 +120,55 @@ fn states_and_derivatives_read_as_their_variables_read() {
         }
     }
 }
+
+#[test]
+fn a_state_a_model_exchange_instance_cannot_evaluate_is_refused_not_fatal() {
+    // A terminated Co-Simulation Dog with the backlash model (no Model Exchange form) keeps its
+    // model in its FMU state; a Model Exchange instance refuses it with a message.
+    let dog = models::find("Dog").expect("the Dog is registered");
+    let guid = CString::new(dog.guid()).expect("a GUID without NUL");
+    let cb = common::callbacks(false);
+    let model = dog
+        .variables()
+        .iter()
+        .find(|v| v.name == "torque_transmission_model")
+        .expect("the transmission switch")
+        .value_reference;
+    // SAFETY: valid strings and callbacks (living across the instances), a writable state
+    // slot, live instances freed at the end.
+    unsafe {
+        let instance = |fmu_type| {
+            let c = fmi2Instantiate(
+                c"me-restore".as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                ptr::null(),
+                &*cb,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            c
+        };
+        let cs = instance(fmi2Type_fmi2CoSimulation);
+        assert_eq!(fmi2SetupExperiment(cs, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(cs), OK);
+        assert_eq!(fmi2SetInteger(cs, &model, 1, &3), OK);
+        assert_eq!(fmi2ExitInitializationMode(cs), OK);
+        assert_eq!(fmi2DoStep(cs, 0.0, 1e-3, 1), OK);
+        assert_eq!(fmi2Terminate(cs), OK);
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(cs, &mut state), OK);
+        let me = instance(fmi2Type_fmi2ModelExchange);
+        assert_eq!(fmi2SetFMUstate(me, state), fmi2Status_fmi2Error);
+        let mut x = [0.0; 7];
+        assert_eq!(
+            fmi2GetNominalsOfContinuousStates(me, x.as_mut_ptr(), x.len()),
+            OK,
+            "still the instance it was (instantiated: the nominals of its start values)"
+        );
+        assert_eq!(fmi2FreeFMUstate(cs, &mut state), OK);
+        fmi2FreeInstance(me);
+        fmi2FreeInstance(cs);
+    }
+}

@@ -462,12 +462,16 @@ impl<M: Model> Instance<M> {
             .table
             .check(base, vr, ANY_ROLE)
             .map_err(|r| self.refuse(function, r, false))?;
+        // Outputs not computed by a step: previewed in Initialization Mode, computed from what
+        // the importer set in Model Exchange (one test on the Co-Simulation path).
         let reads_outputs = met.meets(Roles::NONE.with(Role::Output));
-        if self.state == State::InitializationMode && reads_outputs {
-            self.preview_for(function)?;
-        }
-        if self.exchanging() && reads_outputs {
-            self.refresh_outputs(function)?;
+        if reads_outputs
+            && matches!(
+                self.state,
+                State::InitializationMode | State::EventMode | State::ContinuousTimeMode
+            )
+        {
+            self.outputs_for(function)?;
         }
         Ok(Status::Ok)
     }
@@ -480,31 +484,32 @@ impl<M: Model> Instance<M> {
     }
 
     /// The outputs at the time, states and inputs the importer has set (Model Exchange), for
-    /// getter `function`; refused while an input is not finite. Out of the Co-Simulation
-    /// getters' way.
-    #[cold]
-    #[inline(never)]
+    /// getter `function`; refused while an input is not finite.
     fn refresh_outputs(&mut self, function: Function) -> Outcome {
         self.exchange_now(function)?;
-        let model = self
-            .model
-            .as_ref()
-            .expect("a model exists in a Model Exchange mode");
-        model.write_outputs(&mut self.vars);
+        if let Some(model) = &self.model {
+            model.write_outputs(&mut self.vars);
+        }
         Ok(Status::Ok)
     }
 
-    /// The checks and the model of a Model Exchange call that evaluates the model: the
-    /// inputs finite, then the model with the inputs taken.
+    /// The model's Model Exchange form for call `f`, refused with a message where it has none
+    /// (no model, or one restored from a Co-Simulation state of a configuration without one).
+    fn exchange(&mut self, f: Function) -> Result<&mut dyn Exchange<M::Vars>, Status> {
+        if exchange_in(&mut self.model).is_none() {
+            return Err(self.fail(f, NO_EXCHANGE));
+        }
+        Ok(exchange_in(&mut self.model).expect("checked just above"))
+    }
+
+    /// [`Instance::exchange`] for a call that evaluates the model: the inputs finite, then
+    /// taken.
     fn exchange_now(&mut self, f: Function) -> Result<&mut dyn Exchange<M::Vars>, Status> {
         if let Err(m) = self.check_inputs() {
             return Err(self.fail(f, &m));
         }
-        let model = self
-            .model
-            .as_mut()
-            .expect("a model exists in a Model Exchange mode");
-        let exchange = exchange_of(model);
+        self.exchange(f)?;
+        let exchange = exchange_in(&mut self.model).expect("checked by exchange");
         exchange.take_inputs(&self.vars);
         Ok(exchange)
     }
@@ -527,10 +532,19 @@ impl<M: Model> Instance<M> {
         ))
     }
 
-    /// The outputs computed for getter `function` in initialization mode, or its failure
-    /// (out of the getters' way: it makes a model).
+    /// The outputs for getter `function` where no step computed them (out of the getters'
+    /// way): previewed, or refreshed in Model Exchange.
     #[cold]
     #[inline(never)]
+    fn outputs_for(&mut self, function: Function) -> Outcome {
+        match self.state {
+            State::InitializationMode => self.preview_for(function),
+            _ => self.refresh_outputs(function),
+        }
+    }
+
+    /// The outputs computed for getter `function` in initialization mode, or its failure (it
+    /// makes a model).
     fn preview_for(&mut self, function: Function) -> Outcome {
         self.preview_outputs()
             .map_err(|m| self.fail(function, &format!("outputs cannot be computed yet: {m}")))?;
@@ -604,10 +618,15 @@ impl<M: Model> Instance<M> {
     /// stack frame from a few words to kilobytes.
     #[inline(never)]
     fn preview_outputs(&mut self) -> Result<(), String> {
-        self.check_inputs()?;
-        let model = M::initialize(&self.vars, &self.experiment, &mut StepReport::default())?;
+        let model = self.preview_model()?;
         model.write_outputs(&mut self.vars);
         Ok(())
+    }
+
+    /// The model that initialization would start from the current values.
+    fn preview_model(&self) -> Result<M, String> {
+        self.check_inputs()?;
+        M::initialize(&self.vars, &self.experiment, &mut StepReport::default())
     }
 
     /// [`Component::get_continuous`] without a model: of the model that initialization would
@@ -615,17 +634,14 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn preview_continuous(&mut self, function: Function, out: &mut [f64]) -> Outcome {
-        let preview = self
-            .check_inputs()
-            .and_then(|()| M::initialize(&self.vars, &self.experiment, &mut StepReport::default()));
-        let mut model = match preview {
+        let mut model = match self.preview_model() {
             Ok(model) => model,
             Err(m) => return Err(self.fail(function, &format!("cannot be computed yet: {m}"))),
         };
+        // (Its inputs are those of the current values.)
         let Some(exchange) = model.running_mut().exchange() else {
             return Err(self.fail(function, NO_EXCHANGE));
         };
-        exchange.take_inputs(&self.vars);
         read_continuous(exchange, function, out);
         Ok(Status::Ok)
     }
@@ -786,8 +802,6 @@ impl<M: Model> Component for Instance<M> {
             .map_err(|m| self.fail_into_error(f, &m))?;
         let mut model = M::initialize(&self.vars, &self.experiment, &mut self.report)
             .map_err(|m| self.fail_into_error(f, &m))?;
-        // (A guard for `exchange_of`: every configuration of a model whose description offers
-        // Model Exchange has a Model Exchange form.)
         if self.interface == Interface::ModelExchange && model.running_mut().exchange().is_none() {
             return Err(self.fail_into_error(f, NO_EXCHANGE));
         }
@@ -808,12 +822,12 @@ impl<M: Model> Component for Instance<M> {
     /// last set (they are computed here, where the modes that compute them on reading end).
     fn terminate(&mut self) -> Outcome {
         if self.exchanging() && self.check_inputs().is_ok() {
-            let model = self
-                .model
-                .as_mut()
-                .expect("a model exists in a Model Exchange mode");
-            exchange_of(model).take_inputs(&self.vars);
-            model.write_outputs(&mut self.vars);
+            if let Some(exchange) = exchange_in(&mut self.model) {
+                exchange.take_inputs(&self.vars);
+            }
+            if let Some(model) = &self.model {
+                model.write_outputs(&mut self.vars);
+            }
         }
         self.state = State::Terminated;
         Ok(Status::Ok)
@@ -942,11 +956,7 @@ impl<M: Model> Component for Instance<M> {
             let m = format!("time = {t} must be a finite number", t = Num(t));
             return Err(self.fail(Function::SetTime, &m));
         }
-        let model = self
-            .model
-            .as_mut()
-            .expect("a model exists in a Model Exchange mode");
-        exchange_of(model).set_time(t);
+        self.exchange(Function::SetTime)?.set_time(t);
         // The time of an FMU state: `snapshot` checks that its model is there.
         self.last_successful_time = t;
         Ok(Status::Ok)
@@ -963,11 +973,7 @@ impl<M: Model> Component for Instance<M> {
             );
             return Err(self.fail(f, &m));
         }
-        let model = self
-            .model
-            .as_mut()
-            .expect("a model exists in a Model Exchange mode");
-        exchange_of(model).set_states(x);
+        self.exchange(f)?.set_states(x);
         Ok(Status::Ok)
     }
 
@@ -993,11 +999,7 @@ impl<M: Model> Component for Instance<M> {
             Function::GetDerivatives | Function::GetEventIndicators => {
                 self.exchange_now(function)?
             }
-            _ => exchange_of(
-                self.model
-                    .as_mut()
-                    .expect("a model exists after initialization"),
-            ),
+            _ => self.exchange(function)?,
         };
         read_continuous(exchange, function, out);
         Ok(Status::Ok)
@@ -1010,12 +1012,9 @@ impl<M: Model> Component for Instance<M> {
 
     fn new_discrete_states(&mut self) -> Result<(Status, bool), Status> {
         let f = Function::NewDiscreteStates;
-        let mut report = std::mem::take(&mut self.report);
-        let changed = self
-            .exchange_now(f)
-            .map(|exchange| exchange.event_update(&mut report));
-        self.report = report;
-        let changed = match changed? {
+        self.exchange_now(f)?;
+        let exchange = exchange_in(&mut self.model).expect("checked by exchange_now");
+        let changed = match exchange.event_update(&mut self.report) {
             Ok(changed) => changed,
             Err(m) => return Err(self.fail_into_error(f, &m)),
         };
@@ -1068,10 +1067,19 @@ impl<M: Model> Component for Instance<M> {
                 ),
             ));
         }
+        // (A Co-Simulation state after termination or in Error, of a configuration without a
+        // Model Exchange form, has a model a Model Exchange instance could not evaluate.)
+        let mut model = s.model.clone();
+        if self.interface == Interface::ModelExchange
+            && model.is_some()
+            && exchange_in(&mut model).is_none()
+        {
+            return Err(self.fail(f, &format!("FMUstate cannot be restored: {NO_EXCHANGE}")));
+        }
         self.state = s.state;
         self.vars = s.vars.clone();
         self.experiment = s.experiment;
-        self.model = s.model.clone();
+        self.model = model;
         self.last_successful_time = s.last_successful_time;
         self.report = StepReport::default();
         Ok(Status::Ok)
@@ -1104,13 +1112,9 @@ fn read_continuous<V>(exchange: &dyn Exchange<V>, function: Function, out: &mut 
     }
 }
 
-/// The Model Exchange face of a model that passed `fmi2ExitInitializationMode` in Model
-/// Exchange, which checked that it has one.
-fn exchange_of<M: Model>(model: &mut M) -> &mut dyn Exchange<M::Vars> {
-    model
-        .running_mut()
-        .exchange()
-        .expect("a model in Model Exchange has a Model Exchange form")
+/// The Model Exchange form of `model`, if there is a model and it has one.
+fn exchange_in<M: Model>(model: &mut Option<M>) -> Option<&mut dyn Exchange<M::Vars>> {
+    model.as_mut()?.running_mut().exchange()
 }
 
 const ANY_ROLE: Roles = Roles::NONE

@@ -12,6 +12,13 @@ use serde_with::serde_as;
 /// Right-hand side of an ODE with a fixed-size state.
 pub trait Rhs<const N: usize> {
     fn derivatives(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
+
+    /// The derivatives at `(t, x)` as a value.
+    fn derivatives_at(&self, t: f64, x: &[f64; N]) -> [f64; N] {
+        let mut dx = [0.0; N];
+        self.derivatives(t, x, &mut dx);
+        dx
+    }
 }
 
 const C2: f64 = 1.0 / 5.0;

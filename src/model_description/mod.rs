@@ -116,17 +116,16 @@ fn document<V: Default + 'static>(
             .unwrap_or_else(|| panic!("{}: no variable {name}", info.identifier))
     };
     let exchange = info.exchange.as_ref();
+    // The states and their derivatives, by index, in the state vector's order.
+    let (states, derivatives): (Vec<usize>, Vec<usize>) =
+        exchange.map_or(Default::default(), |e| {
+            e.states
+                .iter()
+                .map(|(state, der)| (index(state), index(der)))
+                .unzip()
+        });
     // A derivative's variable names its state (`derivative` attribute).
-    let state_of = |i: usize| {
-        exchange?
-            .states
-            .iter()
-            .find(|(_, der)| index(der) == i)
-            .map(|(state, _)| index(state))
-    };
-    let derivatives: Vec<usize> = exchange.map_or(Vec::new(), |e| {
-        e.states.iter().map(|(_, der)| index(der)).collect()
-    });
+    let state_of = |i: usize| derivatives.iter().position(|&d| d == i).map(|k| states[k]);
     // Co-Simulation only: an output is the value at the communication point, computed by the
     // last step, so setting an input changes none of them before the next fmi2DoStep (no
     // output depends directly on an input: empty lists). With Model Exchange an output is a
@@ -155,9 +154,6 @@ fn document<V: Default + 'static>(
     };
     // FMI 2.0 section 2.2.8: the outputs, the state derivatives and the states (those that are
     // no outputs, a Model Exchange state kept in a local variable, count too).
-    let states: Vec<usize> = exchange.map_or(Vec::new(), |e| {
-        e.states.iter().map(|(state, _)| index(state)).collect()
-    });
     let mut initial: Vec<usize> = outputs
         .iter()
         .chain(&derivatives)

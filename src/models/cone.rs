@@ -658,12 +658,6 @@ impl Clutch {
     fn required_torque(&self) -> f64 {
         self.p.shafts.required_torque(self.u.tau_b, self.u.tau_f)
     }
-
-    /// The linkage speed along the engaging direction at `t` on its trajectory.
-    fn x_e_rate(&self, t: f64) -> f64 {
-        let (t0, path) = &self.linkage_path;
-        path.speed(t - t0)
-    }
 }
 
 impl Rhs<NX> for Clutch {
@@ -982,7 +976,8 @@ impl System<NX> for Clutch {
     }
 
     fn linkage_rate(&self, t: f64) -> f64 {
-        self.p.linkage.map_or(0.0, |l| l.dir * self.x_e_rate(t))
+        let speed = linkage_speed(&self.linkage_path, t);
+        self.p.linkage.map_or(0.0, |l| l.dir * speed)
     }
 
     fn set_linkage_state(&mut self, t: f64, value: f64) {

@@ -113,13 +113,6 @@ pub fn instantiate(
     log: Logger,
 ) -> Result<Box<dyn Component>, String> {
     match MODELS.iter().find(|m| m.guid() == guid) {
-        Some(model) if interface == Interface::ModelExchange && model.exchange().is_none() => {
-            Err(format!(
-                "fmuType = fmi2ModelExchange: {}.fmu implements Co-Simulation only (its \
-                 modelDescription.xml has no <ModelExchange>); use fmi2CoSimulation",
-                model.identifier()
-            ))
-        }
         Some(model) => Ok(model.instantiate(interface, log)),
         None => {
             let known: Vec<String> = MODELS

@@ -199,10 +199,12 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
     }
 
     fn derivatives(&self, dx: &mut [f64]) {
-        let mut d = [0.0; N];
-        self.sys.derivatives(self.t, &self.x, &mut d);
-        dx[..N].copy_from_slice(&d);
-        dx[N] = self.sys.linkage_rate(self.t);
+        let (integrated, linkage) = dx.split_at_mut(N);
+        let integrated = integrated
+            .try_into()
+            .expect("N of the description's states first");
+        self.sys.derivatives(self.t, &self.x, integrated);
+        linkage[0] = self.sys.linkage_rate(self.t);
     }
 
     /// Ours hold while non-negative and signal an event once negative
@@ -211,17 +213,9 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
     /// domain changes exactly when ours does.
     fn indicators(&self, z: &mut [f64]) {
         let g = self.sys.indicators(self.t, &self.x);
-        for (i, z) in z.iter_mut().enumerate() {
-            *z = match g.values[..g.len].get(i) {
-                Some(&g) => {
-                    if g == 0.0 {
-                        f64::MIN_POSITIVE
-                    } else {
-                        g
-                    }
-                }
-                None => 1.0,
-            };
+        z.fill(1.0);
+        for (z, &g) in z.iter_mut().zip(&g.values[..g.len]) {
+            *z = if g == 0.0 { f64::MIN_POSITIVE } else { g };
         }
     }
 

@@ -13,9 +13,8 @@
 //! - no function returns `fmi2Fatal` (nothing an importer passes may provoke a panic inside
 //!   the FMU) or `fmi2Pending` (steps are synchronous), and every status is an `fmi2Status`;
 //! - `fmi2Instantiate` succeeds exactly when the name is a non-empty UTF-8 string, the type is
-//!   co-simulation (or model exchange for a model whose description offers it), the GUID is
-//!   one of the registered models' (`clutch_fmu::models::MODELS`) and the callback structure
-//!   is given;
+//!   co-simulation or model exchange, the GUID is one of the registered models'
+//!   (`clutch_fmu::models::MODELS`) and the callback structure is given;
 //! - a Model Exchange function succeeds only on a Model Exchange instance; on one, a run of
 //!   explicit Euler steps (the host's loop: states, derivatives, time, states, indicators, an
 //!   event at a sign change) goes through with every call succeeding while the states stay
@@ -754,8 +753,7 @@ impl<'a> Interpreter<'a> {
         };
         let which = Which(self.bytes.below(MODELS.len()));
         let exchange = fmu_type == fmi2Type_fmi2ModelExchange;
-        let type_valid = fmu_type == fmi2Type_fmi2CoSimulation
-            || (exchange && which.model().exchange().is_some());
+        let type_valid = fmu_type == fmi2Type_fmi2CoSimulation || exchange;
         let (guid, guid_valid): (Option<CString>, bool) = match self.bytes.u8() % 16 {
             0 => (None, false),
             1 => (Some(CString::default()), false),
@@ -1213,7 +1211,7 @@ impl<'a> Interpreter<'a> {
         if !succeeded(self.check("fmi2EnterEventMode", s)) || !self.event_update(c) {
             return; // not initialized, terminated, or the update failed
         }
-        let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+        let (mut x, mut dx, mut back) = (vec![0.0; nx], vec![0.0; nx], vec![0.0; nx]);
         let (mut z, mut z_old) = (vec![0.0; nz], vec![0.0; nz]);
         // SAFETY: a live instance, arrays of the lengths passed.
         let s = unsafe { api::fmi2GetEventIndicators(c, z_old.as_mut_ptr(), nz) };
@@ -1254,7 +1252,7 @@ impl<'a> Interpreter<'a> {
             if !finite {
                 return;
             }
-            let mut back = vec![f64::NAN; nx];
+            back.fill(f64::NAN);
             // SAFETY: as above.
             let s = unsafe { api::fmi2GetContinuousStates(c, back.as_mut_ptr(), nx) };
             assert_eq!(self.check("fmi2GetContinuousStates", s), OK);

@@ -309,13 +309,22 @@ fn blocked_name(blocked: bool) -> &'static str {
 impl Rhs<NX> for Clutch {
     /// docs/design/dog.md sections 1 and 3 with the friction sign of the mode.
     fn derivatives(&self, t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
+        // Locked, the friction quantities are not needed.
+        let q = (self.mode.clutch != ClutchMode::Locked).then(|| self.quantities(t, x));
+        *dx = self.rates(x, q.as_ref());
+    }
+}
+
+impl Clutch {
+    /// The state derivatives at `x` from its quantities (`None` when locked, where they are
+    /// not needed).
+    fn rates(&self, x: &[f64; NX], q: Option<&Quantities>) -> [f64; NX] {
         let locked = self.mode.clutch == ClutchMode::Locked;
-        let (tau, p_loss) = if locked {
-            (0.0, 0.0)
-        } else {
-            let q = self.quantities(t, x);
-            (q.tau, q.p_loss)
+        let (tau, p_loss) = match q {
+            Some(q) if !locked => (q.tau, q.p_loss),
+            _ => (0.0, 0.0),
         };
+        let mut dx = [0.0; NX];
         (dx[W_R], dx[W_H]) = self
             .p
             .shafts
@@ -327,6 +336,7 @@ impl Rhs<NX> for Clutch {
             MaxTorque::Thermal { mass, .. } => mass.temperature_rate(p_loss, self.u.q_t),
             MaxTorque::Constant(_) => 0.0,
         };
+        dx
     }
 }
 
@@ -648,7 +658,7 @@ impl System<NX> for Clutch {
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
         let linkage = (self.linkage_state(t), self.linkage_rate(t));
-        write_rates(self, t, x, v, linkage);
+        write_rates(&self.rates(x, Some(&q)), linkage, v);
     }
 
     /// The conserving port's linkage position (0 where `x_S` prescribes it).
@@ -657,8 +667,8 @@ impl System<NX> for Clutch {
     }
 
     fn linkage_rate(&self, t: f64) -> f64 {
-        let (t0, path) = &self.linkage_path;
-        self.p.port.map_or(0.0, |_| path.speed(t - t0))
+        let speed = linkage_speed(&self.linkage_path, t);
+        self.p.port.map_or(0.0, |_| speed)
     }
 
     fn set_linkage_state(&mut self, t: f64, value: f64) {

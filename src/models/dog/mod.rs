@@ -15,7 +15,7 @@ mod port;
 pub mod two_mode;
 
 use crate::instance::{Experiment, Model};
-use crate::integrator::{MAX_INDICATORS, Rhs};
+use crate::integrator::MAX_INDICATORS;
 use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
 use crate::model_variables;
 use crate::models::friction_clutch;
@@ -341,18 +341,10 @@ const ALL_KNOWNS: &[&str] = &[
 static DESCRIPTION: std::sync::LazyLock<Description<DogVariables>> =
     std::sync::LazyLock::new(|| Description::new(&INFO));
 
-/// Writes the state derivatives of a model integrated by Dormand-Prince (its state layout
+/// Writes the state derivatives `dx` of a model integrated by Dormand-Prince (its state layout
 /// `PHI_R .. TEMP`, the Cone's) and the linkage state and its rate (`linkage`) into `v`.
-fn write_rates<S: Rhs<6>>(
-    sys: &S,
-    t: f64,
-    x: &[f64; 6],
-    v: &mut DogVariables,
-    linkage: (f64, f64),
-) {
+fn write_rates(dx: &[f64; 6], linkage: (f64, f64), v: &mut DogVariables) {
     let (phi_r, phi_h, w_r, w_h, e_loss, temp) = friction_clutch::SHAFT_STATE;
-    let mut dx = [0.0; 6];
-    sys.derivatives(t, x, &mut dx);
     v.der_phi_R = dx[phi_r];
     v.der_phi_H = dx[phi_h];
     v.der_w_R = dx[w_r];

@@ -208,8 +208,7 @@ impl Clutch {
     }
 
     fn v_e(&self, t: f64) -> f64 {
-        let (t0, path) = &self.linkage_path;
-        path.speed(t - t0)
+        linkage_speed(&self.linkage_path, t)
     }
 
     /// Force of the stop in contact on the linkage; in static contact the block holds the
@@ -514,7 +513,8 @@ impl System<NX> for Clutch {
         v.w = x[W_H] - x[W_R];
         v.dphi = x[PHI_H] - x[PHI_R];
         v.tau = if engaged { self.required_torque() } else { 0.0 };
-        v.X = self.p.geometry.dir * self.x_e(t);
+        let x_e = self.x_e(t);
+        v.X = self.p.geometry.dir * x_e;
         v.engaged = engaged;
         v.locked = engaged;
         v.mode = self.mode.phase.number();
@@ -522,7 +522,7 @@ impl System<NX> for Clutch {
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-        write_rates(self, t, x, v, (self.x_e(t), self.v_e(t)));
+        write_rates(&self.derivatives_at(t, x), (x_e, self.v_e(t)), v);
     }
 
     fn linkage_state(&self, t: f64) -> f64 {

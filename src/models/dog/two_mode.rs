@@ -288,6 +288,6 @@ impl System<NX> for Clutch {
         v.P_loss = 0.0;
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-        write_rates(self, t, x, v, (0.0, 0.0));
+        write_rates(&self.derivatives_at(t, x), (0.0, 0.0), v);
     }
 }
