@@ -122,9 +122,10 @@ fn states_and_derivatives_read_as_their_variables_read() {
 }
 
 #[test]
-fn a_state_a_model_exchange_instance_cannot_evaluate_is_refused_not_fatal() {
-    // A terminated Co-Simulation Dog with the backlash model (no Model Exchange form) keeps its
-    // model in its FMU state; a Model Exchange instance refuses it with a message.
+fn a_state_of_the_other_interface_is_refused_not_fatal() {
+    // A terminated Co-Simulation Dog with the backlash model keeps its model, the exact event
+    // loop, in its FMU state; a Model Exchange instance (whose backlash model is an ODE)
+    // refuses it with a message, in a state both interfaces have.
     let dog = models::find("Dog").expect("the Dog is registered");
     let guid = CString::new(dog.guid()).expect("a GUID without NUL");
     let cb = common::callbacks(false);

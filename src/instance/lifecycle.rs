@@ -31,8 +31,9 @@ pub enum State {
     ContinuousTimeMode,
 }
 
-/// Which FMI 2.0 interface an instance was made for (`fmuType` of `fmi2Instantiate`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which FMI 2.0 interface an instance was made for (`fmuType` of `fmi2Instantiate`; part of
+/// the serialized FMU state).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Interface {
     CoSimulation = 0,
     ModelExchange = 1,
@@ -47,8 +48,8 @@ impl Interface {
         }
     }
 
-    /// Whether an instance of this interface can be in `state` (a restored FMU state must be
-    /// one of its own).
+    /// Whether an instance of this interface can be in `state` (the allowed-call table lists
+    /// only these).
     pub fn has(self, state: State) -> bool {
         use State::*;
         match state {

@@ -22,15 +22,20 @@ use crate::integrator::{ChatterGuard, StepReport};
 use crate::logging::{Category, Logger, Status};
 use crate::model_description::Description;
 use crate::variables::{Causality, Num, Role, Roles, Scalar, Value, Values, VariableTable};
-use lifecycle::{Function, Interface, State};
+pub use lifecycle::Interface;
+use lifecycle::{Function, State};
 use snapshot::Snapshot;
 
 /// Result of an instance method: the status to return, after the message has been logged.
 pub type Outcome = Result<Status, Status>;
 
-/// The experiment set up by `fmi2SetupExperiment`.
+/// What a model is set up for: the interface the instance was made for (`fmuType` of
+/// `fmi2Instantiate`) and the experiment of `fmi2SetupExperiment`.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Experiment {
+    /// A configuration may have a form of its own for each interface (the Dog's backlash
+    /// model: an exact event loop in Co-Simulation, an ODE in Model Exchange).
+    pub interface: Interface,
     pub start_time: f64,
     pub stop_time: Option<f64>,
     /// Relative tolerance of the internal integrator.
@@ -86,6 +91,7 @@ impl Experiment {
 impl Default for Experiment {
     fn default() -> Self {
         Experiment {
+            interface: Interface::CoSimulation,
             start_time: 0.0,
             stop_time: None,
             tolerance: DEFAULT_TOLERANCE,
@@ -297,7 +303,6 @@ pub struct Instance<M: Model> {
     /// The model's variable table (`M::description().table`), held to skip the lazy static's
     /// check on every access.
     table: &'static VariableTable<M::Vars>,
-    interface: Interface,
     state: State,
     vars: M::Vars,
     experiment: Experiment,
@@ -316,14 +321,22 @@ impl<M: Model> Instance<M> {
         Instance {
             log,
             table: &M::description().table,
-            interface,
             state: State::Instantiated,
             vars: M::Vars::default(),
-            experiment: Experiment::default(),
+            experiment: Experiment {
+                interface,
+                ..Experiment::default()
+            },
             model: None,
             report: StepReport::default(),
             last_successful_time: 0.0,
         }
+    }
+
+    /// The interface this instance was made for.
+    #[inline(always)]
+    fn interface(&self) -> Interface {
+        self.experiment.interface
     }
 
     fn fail(&mut self, function: Function, message: &str) -> Status {
@@ -424,8 +437,8 @@ impl<M: Model> Instance<M> {
             );
             return Status::Fatal;
         }
-        if function.interface().is_some_and(|i| i != self.interface) {
-            let (mine, other) = match self.interface {
+        if function.interface().is_some_and(|i| i != self.interface()) {
+            let (mine, other) = match self.interface() {
                 Interface::CoSimulation => ("a Co-Simulation", "fmi2ModelExchange"),
                 Interface::ModelExchange => ("a Model Exchange", "fmi2CoSimulation"),
             };
@@ -439,7 +452,7 @@ impl<M: Model> Instance<M> {
             );
         }
         // The states of this instance's interface only.
-        let allowed = function.allowed_in().list(self.interface);
+        let allowed = function.allowed_in().list(self.interface());
         let rule = if allowed.is_empty() {
             "it is allowed in no state: fmi2DoStep is synchronous, so no step is ever in \
              progress"
@@ -736,7 +749,7 @@ impl<M: Model> Component for Instance<M> {
 
     #[inline]
     fn enter(&mut self, function: Function) -> Result<(), Status> {
-        if function.allowed(self.state, self.interface) {
+        if function.allowed(self.state, self.interface()) {
             return Ok(());
         }
         Err(self.refuse_call(function))
@@ -783,6 +796,7 @@ impl<M: Model> Component for Instance<M> {
             }
         };
         self.experiment = Experiment {
+            interface: self.interface(),
             start_time: start,
             stop_time: stop,
             tolerance,
@@ -802,7 +816,8 @@ impl<M: Model> Component for Instance<M> {
             .map_err(|m| self.fail_into_error(f, &m))?;
         let mut model = M::initialize(&self.vars, &self.experiment, &mut self.report)
             .map_err(|m| self.fail_into_error(f, &m))?;
-        if self.interface == Interface::ModelExchange && model.running_mut().exchange().is_none() {
+        if self.interface() == Interface::ModelExchange && model.running_mut().exchange().is_none()
+        {
             return Err(self.fail_into_error(f, NO_EXCHANGE));
         }
         model.write_outputs(&mut self.vars);
@@ -811,7 +826,7 @@ impl<M: Model> Component for Instance<M> {
             .map_err(|m| self.fail_into_error(f, &format!("at the start time: {m}")))?;
         self.last_successful_time = model.time();
         self.model = Some(model);
-        self.state = self.interface.initialized();
+        self.state = self.interface().initialized();
         self.info(f, || {
             format!("initialized at t = {}", Num(self.last_successful_time))
         });
@@ -839,7 +854,10 @@ impl<M: Model> Component for Instance<M> {
     fn reset(&mut self) -> Outcome {
         self.state = State::Instantiated;
         self.vars = M::Vars::default();
-        self.experiment = Experiment::default();
+        self.experiment = Experiment {
+            interface: self.interface(),
+            ..Experiment::default()
+        };
         self.model = None;
         self.report = StepReport::default();
         self.last_successful_time = 0.0;
@@ -1056,30 +1074,24 @@ impl<M: Model> Component for Instance<M> {
         let Some(s) = state.downcast_ref::<Snapshot<M>>() else {
             return Err(self.fail(f, OTHER_MODEL));
         };
-        if !self.interface.has(s.state) {
+        // (Its model is the form of that interface: the Dog's backlash model has one each.)
+        if s.experiment.interface != self.interface() {
             return Err(self.fail(
                 f,
                 &format!(
-                    "FMUstate was taken in state {}, which an instance for {:?} is never in; a \
-                     state of a Co-Simulation instance cannot be restored into a Model Exchange \
-                     instance or the other way round",
-                    s.state, self.interface
+                    "FMUstate was taken from an instance for {:?} (in state {}), this instance \
+                     is for {:?}; a state of a Co-Simulation instance cannot be restored into a \
+                     Model Exchange instance or the other way round",
+                    s.experiment.interface,
+                    s.state,
+                    self.interface()
                 ),
             ));
-        }
-        // (A Co-Simulation state after termination or in Error, of a configuration without a
-        // Model Exchange form, has a model a Model Exchange instance could not evaluate.)
-        let mut model = s.model.clone();
-        if self.interface == Interface::ModelExchange
-            && model.is_some()
-            && exchange_in(&mut model).is_none()
-        {
-            return Err(self.fail(f, &format!("FMUstate cannot be restored: {NO_EXCHANGE}")));
         }
         self.state = s.state;
         self.vars = s.vars.clone();
         self.experiment = s.experiment;
-        self.model = model;
+        self.model = s.model.clone();
         self.last_successful_time = s.last_successful_time;
         self.report = StepReport::default();
         Ok(Status::Ok)
@@ -1144,6 +1156,8 @@ fn settable_in(state: State) -> Roles {
     }
 }
 
+/// A running model without a Model Exchange form in a Model Exchange instance (every
+/// configuration of both FMUs has one; the instance refuses, for a model that would not).
 const NO_EXCHANGE: &str = "this configuration has no Model Exchange form; use Co-Simulation \
                            (fmuType = fmi2CoSimulation)";
 

@@ -41,8 +41,9 @@ use super::{Experiment, Model};
 /// The first bytes of every serialized state.
 pub const MAGIC: [u8; 8] = *b"CLUTCHST";
 /// Version of the layout above and of the payload's fields; a change to either increments it.
-/// Version 2: the model's dynamic state instead of the whole model.
-pub const FORMAT_VERSION: u32 = 2;
+/// Version 2: the model's dynamic state instead of the whole model. Version 3: the experiment
+/// names the interface the instance was made for.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Everything an FMU state restores.
 #[derive(Clone)]

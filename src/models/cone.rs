@@ -975,7 +975,7 @@ impl System<NX> for Clutch {
         self.p.linkage.map_or(0.0, |l| l.dir * self.x_e(t))
     }
 
-    fn linkage_rate(&self, t: f64) -> f64 {
+    fn linkage_rate(&self, t: f64, _x: &[f64; NX]) -> f64 {
         let speed = linkage_speed(&self.linkage_path, t);
         self.p.linkage.map_or(0.0, |l| l.dir * speed)
     }
@@ -1027,7 +1027,7 @@ impl System<NX> for Clutch {
         v.der_w_F = dx[W_F];
         v.der_E_loss = dx[E_LOSS];
         v.der_T = dx[TEMP];
-        v.der_X = self.linkage_rate(t);
+        v.der_X = self.linkage_rate(t, x);
     }
 }
 

@@ -57,9 +57,9 @@ pub trait System<const N: usize>: HeldInputs<N> {
         let _ = t;
         0.0
     }
-    /// The linkage state's rate at `t` (the linkage speed).
-    fn linkage_rate(&self, t: f64) -> f64 {
-        let _ = t;
+    /// The linkage state's rate at `(t, x)` (the linkage speed).
+    fn linkage_rate(&self, t: f64, x: &[f64; N]) -> f64 {
+        let _ = (t, x);
         0.0
     }
     /// The importer's value of the linkage state at `t`: its trajectory starts there (nothing
@@ -204,7 +204,7 @@ impl<S: System<N> + Clone, const N: usize> Exchange<S::Vars> for Simulation<S, N
             .try_into()
             .expect("N of the description's states first");
         self.sys.derivatives(self.t, &self.x, integrated);
-        linkage[0] = self.sys.linkage_rate(self.t);
+        linkage[0] = self.sys.linkage_rate(self.t, &self.x);
     }
 
     /// Ours hold while non-negative and signal an event once negative

@@ -109,11 +109,14 @@ static void scenario(const char *guid, const char *name, fmi2ValueReference bad_
     fmi2FreeInstance(c);
 }
 
-/* A model in Model Exchange with `nx` states and `nz` event indicators: its default run by
- * explicit Euler steps of 1 ms, an event update wherever an indicator changed its domain (at
- * least `min_events` of them: the Cone's lock), an FMU state taken, serialized, deserialized
- * and restored on the way, then terminate and free. */
-static void exchange_scenario(const char *guid, const char *name, size_t nx, size_t nz, int min_events) {
+/* A model in Model Exchange with `nx` states and `nz` event indicators: its default run (with
+ * the `n_switches` Integer parameters `switch_vr` set to `switch_value`) by explicit Euler steps
+ * of 1 ms, an event update wherever an indicator changed its domain (at least `min_events` of
+ * them: the Cone's lock), an FMU state taken, serialized, deserialized and restored on the way,
+ * then terminate and free. */
+static void exchange_scenario(const char *guid, const char *name, size_t nx, size_t nz, int min_events,
+                              const fmi2ValueReference *switch_vr, const fmi2Integer *switch_value,
+                              size_t n_switches) {
     fmi2Component c = instantiate(name, fmi2ModelExchange, guid, fmi2False);
     if (!c) return;
     double *x = calloc(nx, sizeof *x), *dx = calloc(nx, sizeof *dx), *nominal = calloc(nx, sizeof *nominal);
@@ -121,6 +124,7 @@ static void exchange_scenario(const char *guid, const char *name, size_t nx, siz
     fmi2EventInfo info;
     expect("fmi2SetupExperiment", fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
     expect("fmi2EnterInitializationMode", fmi2EnterInitializationMode(c), 0);
+    if (n_switches) expect("fmi2SetInteger", fmi2SetInteger(c, switch_vr, n_switches, switch_value), 0);
     expect("fmi2ExitInitializationMode", fmi2ExitInitializationMode(c), 0);
     expect("fmi2NewDiscreteStates", fmi2NewDiscreteStates(c, &info), 0);
     expect("fmi2EnterContinuousTimeMode", fmi2EnterContinuousTimeMode(c), 0);
@@ -174,8 +178,9 @@ static void exchange_scenario(const char *guid, const char *name, size_t nx, siz
 }
 
 int main(int argc, char **argv) {
-    if (argc != 8) {
-        fprintf(stderr, "usage: %s library.so cone-guid dog-guid cone-bad-vr dog-bad-vr cone-nx cone-nz\n", argv[0]);
+    if (argc != 10) {
+        fprintf(stderr, "usage: %s library.so cone-guid dog-guid cone-bad-vr dog-bad-vr cone-nx cone-nz "
+                        "dog-torque-transmission-model-vr dog-shift-linkage-model-vr\n", argv[0]);
         return 2;
     }
     load_library(argv[1]);
@@ -186,10 +191,15 @@ int main(int argc, char **argv) {
     scenario(argv[2], "memcheck-cone-2", (fmi2ValueReference)atoi(argv[4]), 0.1);
     scenario(argv[3], "memcheck-dog-2", (fmi2ValueReference)atoi(argv[5]), 0.0);
     size_t nx = (size_t)atoi(argv[6]), nz = (size_t)atoi(argv[7]);
-    exchange_scenario(argv[2], "memcheck-cone-me", nx, nz, 1);
-    exchange_scenario(argv[3], "memcheck-dog-me", nx, nz, 0);
-    exchange_scenario(argv[2], "memcheck-cone-me-2", nx, nz, 1);
-    exchange_scenario(argv[3], "memcheck-dog-me-2", nx, nz, 0);
+    exchange_scenario(argv[2], "memcheck-cone-me", nx, nz, 1, NULL, NULL, 0);
+    exchange_scenario(argv[3], "memcheck-dog-me", nx, nz, 0, NULL, NULL, 0);
+    /* The Dog's backlash model (its own Model Exchange form) with the conserving port, at rest
+     * before the teeth (explicit Euler at 1 ms could not follow its stiff contact). */
+    const fmi2ValueReference backlash_vr[2] = {(fmi2ValueReference)atoi(argv[8]), (fmi2ValueReference)atoi(argv[9])};
+    const fmi2Integer backlash[2] = {3, 2};
+    exchange_scenario(argv[3], "memcheck-dog-backlash-me", nx, nz, 0, backlash_vr, backlash, 2);
+    exchange_scenario(argv[2], "memcheck-cone-me-2", nx, nz, 1, NULL, NULL, 0);
+    exchange_scenario(argv[3], "memcheck-dog-me-2", nx, nz, 0, NULL, NULL, 0);
     /* The library is not unloaded: its model descriptions, computed once per process on first
      * use, are Rust statics, which are never dropped, so after dlclose memcheck would report
      * them as lost although nothing leaks per instance. Loaded, they are still reachable. */

@@ -174,23 +174,24 @@ class FmuRunner:
                 table[name][i] = value
         return table
 
-    def simulate(self, start_values, input_table, step_size, stop_time, log=None):
-        """fmpy.simulate_fmu with output_interval = step_size.
+    def simulate(self, start_values, input_table, step_size, stop_time, log=None,
+                 fmi_type="CoSimulation", **options):
+        """fmpy.simulate_fmu with output_interval = step_size (in Co-Simulation the
+        communication step; in Model Exchange fmpy's solver and `options` integrate).
 
         With a list `log`, every FMU log message is appended to it as (status, category, text)
         (debug logging on, so logEvents messages are included); it is filled even when the run
         fails with an exception.
         """
-        options = {}
         if log is not None:
             def logger(_env, _instance, status, category, message):
                 log.append((status, category.decode(), message.decode()))
 
-            options = dict(logger=logger, debug_logging=True)
+            options.update(logger=logger, debug_logging=True)
         return fmpy.simulate_fmu(
             self.unzipdir,
             model_description=self.model_description,
-            fmi_type="CoSimulation",
+            fmi_type=fmi_type,
             start_values=dict(start_values),
             input=input_table,
             output_interval=step_size,

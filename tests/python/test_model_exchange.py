@@ -17,6 +17,15 @@ merges the speeds with the angular momentum kept: the merged speed is exact to r
 lock time is found within one step. E_loss, the integral of a dissipated power that falls
 linearly while slipping, is a left Riemann sum: too large by h/2 times the power's fall, at most
 h P(0) / 2, plus at most one step's power where the step ends past the crossing: within h P(0).
+
+Every Dog acceptance case and scenario (DOG_CASES, scenarios/), in all four models, against
+Co-Simulation with the same inputs held between input events: CVode at ME_RTOL = 1e-12, because
+the backlash contact is stiff (44721 rad/s with the defaults) and its impacts carry the solver's
+errors on: measured at this tolerance, the event times agree to 2e-9 s (the worst: 42 events of a
+contact bouncing across the play) and the states to 2.4e-8 of their scale (the worst: the speeds
+through the 30 bounces of D3); ME_EVENT_TIME_TOL = 1e-8 s and ME_RTOL_RESULT = 1e-7 leave margins
+of 5 and 4. Rows within ME_NEAR_EVENT = 1e-6 s of an event or an input jump may show either side
+of it and are left out.
 """
 
 import math
@@ -25,17 +34,22 @@ import fmpy
 import numpy as np
 import pytest
 
+import scenarios  # scripts/ (conftest.py puts it on sys.path)
+
 from conftest import cone_lock, fmu_defaults
 from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F5_INPUTS, F5_PARAMS, f1_exact,
-                                  f5_exact)
+                                  f5_exact, held_inputs)
 from test_cone_configurations import LINKAGE_PARAMS, linkage_push
-from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, PORT_PARAMS, PUSH,
-                                 PUSH_TL, SLIP_CASES, SLIP_DPHI0, SLIP_TORQUES, SLIP_X, TM_PARAMS,
-                                 TM_TE, TM_TORQUES, slip_exact)
+from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, PORT_PARAMS, PS_STOP,
+                                 PUSH, PUSH_TL, SLIP_CASES, SLIP_DPHI0, SLIP_TORQUES, SLIP_X,
+                                 STEP_RUNS, THERMAL_INPUTS, THERMAL_PARAMS, THERMAL_STOP,
+                                 TM_PARAMS, TM_TE, TM_TORQUES, event_rows, logged_events, ps_rows,
+                                 slip_exact)
 
 OUTPUTS = ["w_B", "w_F", "w", "E_loss", "T", "tau", "mode", "locked", "P_loss", "der(w_B)",
            "der(E_loss)"]
 FIXED, VELOCITY, TEMPERATURE, TEMPERATURE_VELOCITY = 1, 2, 3, 4  # FrictionModel
+BACKLASH, MODAL = 3, 4  # TorqueTransmissionModel
 CONSERVING_PORT = 2  # ShiftLinkageModel
 
 
@@ -251,8 +265,7 @@ def test_the_shift_linkage_pushes_the_cone_in_at_the_closed_form(cone_fmu_path, 
 
 
 # ---------------------------------------------------------------------------------------------
-# Dog.fmu: the two-mode, friction-approximation and modal models (the backlash model has no
-# Model Exchange form yet)
+# Dog.fmu: closed forms in Model Exchange
 
 DOG_NAMES = ("tau_R", "tau_H", "S", "x_S", "F_S", "Q_T")
 DOG_OUTPUTS = ["w_R", "w_H", "w", "phi_R", "phi_H", "E_loss", "T", "X", "mode", "engaged",
@@ -333,17 +346,166 @@ def test_dog_modal_model_matches_co_simulation(dog_fmu_path):
         assert err <= 1e-7 * scale, f"{name}: {err:.3e}"
 
 
-def test_the_dog_backlash_model_is_refused_with_a_message(dog_fmu_path):
-    log = []
+# Every Dog acceptance case and scenario with inputs constant between input events (the runs of
+# test_dog_acceptance.py, test_dog_dynamic.py and scenarios/, in all four models): Model
+# Exchange against Co-Simulation, whose exactness those modules prove against closed forms.
+B = 5.0 * math.pi / 180  # half the default backlash
+BACKLASH_PORT = dict(torque_transmission_model=BACKLASH, shift_linkage_model=CONSERVING_PORT)
+TM_SIGNAL = dict(TM_PARAMS, two_mode_shift_linkage_model=2, w_R_start=10.0, w_H_start=10.2,
+                 delta_phi_start=-0.2)
+DOG_CASES = {
+    # name: (start values, input rows, stop time, output interval)
+    **{f"step_runs {name}": (params, rows, stop, 1e-3)
+       for name, (params, rows, stop, _) in STEP_RUNS.items()},
+    "two-mode physical signal +": (dict(TM_SIGNAL, linkage_travel_direction=1), ps_rows(1.0),
+                                   PS_STOP, 1e-3),
+    "two-mode physical signal -": (dict(TM_SIGNAL, linkage_travel_direction=2), ps_rows(-1.0),
+                                   PS_STOP, 1e-3),
+    "thermal unlock": (THERMAL_PARAMS, [(0.0, THERMAL_INPUTS)], THERMAL_STOP, 1e-3),
+    "port blocked while the speeds differ": (dict(PORT_PARAMS, delta_w_threshold=50.0),
+                                             [(0.0, dict(F_S=PUSH, tau_H=9.0))], 0.2, 1e-3),
+    "port withdrawal unlocks": (dict(PORT_PARAMS, initial_state=2, w_R_start=50.0,
+                                     w_H_start=50.0, delta_p_start=0.013),
+                                [(0.0, dict(F_S=-PUSH, tau_R=3.0))], 0.04, 1e-4),
+    "modal blocked until the speeds are close": (
+        dict(torque_transmission_model=MODAL, w_R_start=100.0, w_H_start=90.0),
+        [(0.0, dict(tau_H=2.0, F_S=100.0, x_S=0.013))], 0.1, 1e-4),
+    "backlash D1 damped impact": (
+        dict(torque_transmission_model=BACKLASH, initial_state=2, delta_phi_start=B,
+             w_R_start=0.0, w_H_start=10.0), [(0.0, dict(x_S=0.013))], 2e-3, 1e-5),
+    "backlash D2 nearly undamped impact": (
+        dict(torque_transmission_model=BACKLASH, initial_state=2, delta_phi_start=B,
+             w_R_start=0.0, w_H_start=10.0, C_backlash=1e-9), [(0.0, dict(x_S=0.013))], 2e-3,
+        1e-5),
+    "backlash D3 steady deflection": (
+        dict(torque_transmission_model=BACKLASH, initial_state=2, w_R_start=50.0,
+             w_H_start=50.0), [(0.0, dict(tau_R=100.0, tau_H=-100.0, x_S=0.013))], 0.02, 1e-4),
+    "backlash bouncing across the play": (
+        dict(torque_transmission_model=BACKLASH, initial_state=2, w_R_start=0.0,
+             w_H_start=0.0), [(0.0, dict(tau_H=10.0, x_S=0.013))], 0.1, 1e-3),
+    "backlash waits for alignment": (
+        dict(torque_transmission_model=BACKLASH, w_R_start=100.0, w_H_start=110.0,
+             delta_phi_start=20.0 * math.pi / 180), [(0.0, dict(x_S=0.013))], 0.07, 1e-4),
+    "backlash signal withdrawn under load": (
+        dict(torque_transmission_model=BACKLASH, initial_state=2, w_R_start=50.0,
+             w_H_start=50.0, delta_phi_start=B),
+        event_rows([0.01], [dict(tau_H=200.0, x_S=0.013), dict(tau_H=200.0, x_S=0.005)]), 0.03,
+        1e-4),
+    "backlash port held at the teeth": (
+        dict(BACKLASH_PORT, w_R_start=100.0, w_H_start=110.0,
+             delta_phi_start=20.0 * math.pi / 180), [(0.0, dict(F_S=100.0))], 0.1, 1e-4),
+    **{f"backlash port pulled with {pull} N under {load} N.m": (
+        dict(BACKLASH_PORT, initial_state=2, w_R_start=50.0, w_H_start=50.0,
+             delta_phi_start=B if load else 0.0),
+        event_rows([0.01], [dict(tau_H=load), dict(tau_H=load, F_S=-pull)]), 0.06, 1e-4)
+       for load in (0.0, 200.0) for pull in (80.0, 150.0)},
+}
 
-    def logger(_env, _instance, status, category, message):
-        log.append(message.decode())
 
-    with pytest.raises(Exception):
-        fmpy.simulate_fmu(str(dog_fmu_path), fmi_type="ModelExchange",
-                          start_values=dict(torque_transmission_model=3), logger=logger)
-    assert any("fmi2ExitInitializationMode: this configuration has no Model Exchange form; use "
-               "Co-Simulation" in m for m in log), log
+ME_RTOL = 1e-12
+ME_EVENT_TIME_TOL = 1e-8
+ME_NEAR_EVENT = 1e-6
+ME_RTOL_RESULT = 1e-7
+
+
+def transitions(log):
+    return [(t, old, new) for t, old, new in logged_events(log)]
+
+
+def away(t, times, near):
+    """Rows farther than `near` from every time."""
+    return np.all([np.abs(t - te) > near for te in times], axis=0)
+
+
+def assert_model_exchange_matches(runner, params, table, stop, h, quantities):
+    """Runs `runner`'s FMU in Co-Simulation and in Model Exchange (CVode at ME_RTOL) and
+    compares the events each logs and the `quantities` (a name: its scale) at the rows away
+    from events and input jumps."""
+    cs_log, me_log = [], []
+    cs = runner.simulate(params, table, h, stop, log=cs_log)
+    me = runner.simulate(params, table, h, stop, log=me_log, fmi_type="ModelExchange",
+                         solver="CVode", relative_tolerance=ME_RTOL, record_events=False)
+    cs_events, me_events = transitions(cs_log), transitions(me_log)
+    assert cs_events, "the run changes its discrete state"
+    # Every state Co-Simulation enters, Model Exchange enters at the same time. It may decide
+    # a part of the discrete state at an instant of its own where Co-Simulation changed it
+    # silently with another (the w_tol band beside a lock), or pass through a regime for
+    # 1e-16 s that Co-Simulation's location tolerance (1e-13 s) steps over.
+    unmatched = list(me_events)
+    for t_cs, _, new in cs_events:
+        near = [e for e in unmatched if e[2] == new and abs(e[0] - t_cs) <= ME_EVENT_TIME_TOL]
+        assert near, f"-> {new} at t = {t_cs}: not so in Model Exchange, {me_events}"
+        unmatched.remove(near[0])
+    assert np.array_equal(cs["time"], me["time"])
+    t = table["time"]
+    jumps = t[:-1][np.diff(t) == 0]
+    apart = away(cs["time"], [e[0] for e in cs_events] + list(jumps), ME_NEAR_EVENT)
+    assert np.array_equal(cs["mode"][apart], me["mode"][apart])
+    for quantity, scale in quantities.items():
+        scale = scale or max(1.0, np.max(np.abs(cs[quantity])))
+        err = np.max(np.abs(me[quantity] - cs[quantity])[apart])
+        assert err <= ME_RTOL_RESULT * scale, f"{quantity} differs by {err:.3e} (scale {scale})"
+
+
+def test_dog_backlash_impact_with_euler_converges_to_the_closed_form(dog_fmu_path):
+    # docs/design/numerics.md D1 (test_dog_dynamic.py): engaged at the positive flank, closing
+    # at 10 rad/s, the damped contact lasts 7.198710668e-5 s and returns the teeth at
+    # -0.588190793 times their speed. The contact oscillates at sqrt(k / J_eff) = 44721 rad/s:
+    # explicit Euler needs steps far below its period. Its error is of first order: four times
+    # smaller steps, four times smaller errors (to the next order's share, within 10 %), and
+    # below 1 % at 1e-7 s (1/1400 of the period).
+    params = dict(torque_transmission_model=BACKLASH, initial_state=2, delta_phi_start=B,
+                  w_R_start=0.0, w_H_start=10.0)
+    errors = []
+    for h in (1e-7, 2.5e-8):
+        r = fmpy.simulate_fmu(str(dog_fmu_path), fmi_type="ModelExchange", solver="Euler",
+                              step_size=h, output_interval=h, start_values=params,
+                              stop_time=2e-4, output=["w", "dphi", "mode"], record_events=False)
+        assert r["mode"][-1] == 2, "back in free play"
+        w_out = float(r["w"][-1])
+        # free play after the contact: dphi = b + w_out (t - t_out)
+        t_out = float(r["time"][-1] - (r["dphi"][-1] - B) / w_out)
+        errors.append((abs(-w_out / 10.0 - 0.588190793), abs(t_out - 7.198710668e-5)))
+    (dw1, dt1), (dw2, dt2) = errors
+    assert dw1 < 1e-2 * 0.588 and dt1 < 1e-2 * 7.2e-5, errors
+    assert 3.6 < dw1 / dw2 < 4.4 and 3.6 < dt1 / dt2 < 4.4, errors
+
+
+# The quantities compared, with their scales (None: the largest magnitude in the run, at least
+# 1): the linkage positions on the scale of the Dog's full travel (13 mm).
+DOG_QUANTITIES = dict(w_R=None, w_H=None, phi_R=None, phi_H=None, E_loss=None, T=None, X=0.013)
+CONE_QUANTITIES = dict(w_B=None, w_F=None, phi_B=None, phi_F=None, E_loss=None, T=None,
+                       X=0.013)
+
+
+@pytest.mark.parametrize("name", DOG_CASES)
+def test_dog_model_exchange_matches_co_simulation(dog, name):
+    params, rows, stop, h = DOG_CASES[name]
+    assert_model_exchange_matches(dog, params, dog.input_table(*rows), stop, h, DOG_QUANTITIES)
+
+
+# The rattle's impacts amplify the differences of the two solutions (the times at which the
+# teeth hit agree to 4e-11 s at the first impact, 2e-10 s at the 17th and 2e-7 s from the 25th
+# on, where the speeds differ by 6e-4 of their size): compared over its first 0.1 s (8 impacts).
+SCENARIO_HORIZON = {"rattle": 0.1}
+
+
+@pytest.mark.parametrize("name", scenarios.names())
+def test_every_scenario_in_model_exchange_matches_co_simulation(cone, dog, name):
+    # The scenario's start values and inputs as Co-Simulation holds them over each step of its
+    # output interval (input events at the steps, so that Model Exchange sees the same inputs).
+    scenario = scenarios.load(name)
+    table = scenarios.read_input(name)
+    h = scenario["output_interval"]
+    stop = SCENARIO_HORIZON.get(name, scenario["stop_time"])
+    steps = np.arange(0.0, stop - 0.5 * h, h)
+    held = held_inputs(table, steps)
+    values = [{n: float(held[n][k]) for n in held} for k in range(len(steps))]
+    runner = dog if scenario["fmu"] == "Dog" else cone
+    quantities = DOG_QUANTITIES if scenario["fmu"] == "Dog" else CONE_QUANTITIES
+    rows = event_rows(steps[1:], values)
+    assert_model_exchange_matches(runner, scenario["start_values"], runner.input_table(*rows),
+                                  stop, h, quantities)
 
 
 def test_both_fmus_declare_their_states(cone_fmu_path, dog_fmu_path):

@@ -657,7 +657,7 @@ impl System<NX> for Clutch {
         v.P_loss = if locked { 0.0 } else { (q.w * q.tau_max).abs() };
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-        let linkage = (self.linkage_state(t), self.linkage_rate(t));
+        let linkage = (self.linkage_state(t), self.linkage_rate(t, x));
         write_rates(&self.rates(x, Some(&q)), linkage, v);
     }
 
@@ -666,7 +666,7 @@ impl System<NX> for Clutch {
         self.p.port.map_or(0.0, |_| self.x_e(t))
     }
 
-    fn linkage_rate(&self, t: f64) -> f64 {
+    fn linkage_rate(&self, t: f64, _x: &[f64; NX]) -> f64 {
         let speed = linkage_speed(&self.linkage_path, t);
         self.p.port.map_or(0.0, |_| speed)
     }

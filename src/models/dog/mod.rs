@@ -14,8 +14,9 @@ pub mod modal;
 mod port;
 pub mod two_mode;
 
-use crate::instance::{Experiment, Model};
+use crate::instance::{Experiment, Interface, Model};
 use crate::integrator::MAX_INDICATORS;
+use crate::integrator::Simulation;
 use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
 use crate::model_variables;
 use crate::models::friction_clutch;
@@ -420,6 +421,8 @@ enum Transmission {
     TwoMode(two_mode::TwoMode),
     Approximation(approximation::Approximation),
     Backlash(backlash::DynamicBacklash),
+    /// The backlash model for Model Exchange, where the importer integrates its ODE.
+    BacklashOde(Simulation<backlash::ode::Ode, 6>),
     Modal(modal::DynamicModal),
 }
 
@@ -437,9 +440,14 @@ impl Model for Dog {
             FrictionClutchApproximation => {
                 Transmission::Approximation(approximation::configure(v, experiment)?)
             }
-            DynamicWithBacklash => {
-                Transmission::Backlash(backlash::DynamicBacklash::configure(v, experiment)?)
-            }
+            DynamicWithBacklash => match experiment.interface {
+                Interface::CoSimulation => {
+                    Transmission::Backlash(backlash::DynamicBacklash::configure(v, experiment)?)
+                }
+                Interface::ModelExchange => {
+                    Transmission::BacklashOde(backlash::ode::configure(v, experiment)?)
+                }
+            },
             DynamicModal => Transmission::Modal(modal::configure(v, experiment)?),
         };
         Ok(Dog(model))
@@ -456,6 +464,7 @@ impl Model for Dog {
             Transmission::TwoMode(m) => m,
             Transmission::Approximation(m) => m,
             Transmission::Backlash(m) => m,
+            Transmission::BacklashOde(m) => m,
             Transmission::Modal(m) => m,
         }
     }
@@ -465,6 +474,7 @@ impl Model for Dog {
             Transmission::TwoMode(m) => m,
             Transmission::Approximation(m) => m,
             Transmission::Backlash(m) => m,
+            Transmission::BacklashOde(m) => m,
             Transmission::Modal(m) => m,
         }
     }

@@ -529,7 +529,7 @@ impl System<NX> for Clutch {
         self.x_e(t)
     }
 
-    fn linkage_rate(&self, t: f64) -> f64 {
+    fn linkage_rate(&self, t: f64, _x: &[f64; NX]) -> f64 {
         self.v_e(t)
     }
 

@@ -36,6 +36,7 @@
 //!   the linkage's own viscous and stop losses are the linkage's, as in the other models.
 
 mod latched;
+pub(super) mod ode;
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
@@ -205,7 +206,7 @@ impl Region {
 
 /// Inputs, held constant over a step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Inputs {
+pub(super) struct Inputs {
     tau_r: f64,
     tau_h: f64,
     x_s: f64,
@@ -273,6 +274,18 @@ struct LinkState {
     solver: Dopri5<2>,
 }
 
+/// What the teeth and the linkage exert ([`DynamicBacklash::contact`]).
+struct Contact {
+    /// The contact torque on the hub (the ring receives `-tau`).
+    tau: f64,
+    /// The linkage's speed along the engaging direction (0 without the conserving port).
+    v_e: f64,
+    /// The force on the linkage against engagement.
+    f_linkage: f64,
+    /// The power the contact damping and the tooth friction dissipate.
+    p_loss: f64,
+}
+
 /// The motion in plain terms: centre of mass and relative motion, and the energy dissipated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct State {
@@ -287,12 +300,19 @@ struct State {
 /// The dynamic state of the backlash model: everything but its parameters.
 #[derive(Serialize, Deserialize)]
 struct Saved {
+    teeth: Teeth,
+    t: f64,
+    s: State,
+}
+
+/// The discrete state (and the held inputs and the linkage) of a dynamic state: all of it in
+/// Model Exchange, where the importer holds the shafts' motion ([`ode`]).
+#[derive(Serialize, Deserialize)]
+pub(super) struct Teeth {
     u: Inputs,
     mode: Mode,
     region: Region,
     link: SavedLink,
-    t: f64,
-    s: State,
 }
 
 /// The linkage's state without its integrator's settings (which follow from the parameters).
@@ -445,6 +465,80 @@ impl DynamicBacklash {
         }
     }
 
+    /// What the teeth and the linkage exert at relative state `rel` (in the latched gap while
+    /// engaged) and linkage position `x_e`, in the current discrete state.
+    fn contact(&self, rel: Relative, x_e: f64) -> Contact {
+        let (tau, damper) = match self.mode {
+            Mode::Engaged { regime, .. } => (
+                -self.p.law.torque(regime, rel),
+                self.p.law.damper_power(regime, rel),
+            ),
+            _ => (0.0, 0.0),
+        };
+        let Some(port) = &self.p.port else {
+            return Contact {
+                tau,
+                v_e: 0.0,
+                f_linkage: 0.0,
+                p_loss: damper,
+            };
+        };
+        // docs/design/dog.md section 6: the stop's force and the tooth friction, along the
+        // engaging direction against engagement (the stop's force as a magnitude, as in the
+        // friction approximation).
+        let friction = port.friction(tau);
+        let link = &self.link;
+        let linkage: &Linkage = port.linkage.linkage(link.raised);
+        let (f, stop) = (self.f_e(), link.stop);
+        let v_e = linkage.velocity_with(stop, x_e, f, friction, None);
+        let f_stop = stop.map_or(0.0, |i| linkage.stop_force_at(i, x_e, v_e));
+        let f_tooth = friction.at(v_e);
+        Contact {
+            tau,
+            v_e,
+            f_linkage: f_stop + f_tooth,
+            p_loss: damper + f_tooth * v_e,
+        }
+    }
+
+    /// Writes what follows from the discrete state, the relative state `rel` and the linkage
+    /// position `x_e` into `v` (after the shafts' speeds): the torque, the linkage's outputs,
+    /// the modes, the losses, and the state derivatives (the shafts under the external and
+    /// contact torques, the dissipated power, the linkage's speed where it moves by its own
+    /// dynamics).
+    fn write_teeth(&self, rel: Relative, x_e: f64, v: &mut DogVariables) {
+        let c = self.contact(rel, x_e);
+        v.tau = c.tau;
+        v.X = self.p.geometry.dir * x_e;
+        let held = self
+            .p
+            .port
+            .is_some_and(|port| self.link.raised && self.link.stop == Some(port.linkage.block));
+        v.mode = match self.mode {
+            Mode::Disengaged if held => 1,
+            Mode::Disengaged => 0,
+            Mode::Blocked => 1,
+            Mode::Engaged { regime, .. } if regime.in_contact() => 3,
+            Mode::Engaged { .. } => 2,
+        };
+        v.engaged = v.mode >= 2;
+        // The shafts turn together (up to the contact deflection) while the teeth push.
+        v.locked = v.mode == 3;
+        (v.F_linkage, v.P_loss) = (c.f_linkage, c.p_loss);
+        v.T = v.temperature_start;
+        let s = &self.p.shafts;
+        v.der_phi_R = v.w_R;
+        v.der_phi_H = v.w_H;
+        v.der_w_R = (self.u.tau_r - c.tau) / s.j_base;
+        v.der_w_H = (self.u.tau_h + c.tau) / s.j_follower;
+        v.der_E_loss = c.p_loss;
+        v.der_T = 0.0;
+        (v.x_linkage, v.der_x_linkage) = match self.p.port {
+            Some(_) => (x_e, c.v_e),
+            None => (0.0, 0.0),
+        };
+    }
+
     /// Whether the linkage overlaps the teeth by `z`: with the conserving port not while it
     /// presses into the raised blocking stop (a stop pushed in that far by a huge force still
     /// blocks).
@@ -467,12 +561,26 @@ impl DynamicBacklash {
     /// The contact regime follows the state: re-decided at every communication point, as any
     /// discrete state is (docs/design/numerics.md), with the stored energy accounted for.
     fn redecide_regime(&mut self) {
-        if let Mode::Engaged { gap, regime } = self.mode {
-            let now = self.p.law.regime_at(self.s.rel);
-            let theta = self.s.rel.theta;
-            self.s.e_loss += self.p.law.potential(regime, theta) - self.p.law.potential(now, theta);
-            self.mode = Mode::Engaged { gap, regime: now };
+        let _ = self.next_regime();
+    }
+
+    /// The contact regime of the relative state, decided from scratch while latched, with
+    /// the stored energy accounted for; the change, if there is one.
+    fn next_regime(&mut self) -> Option<Transition> {
+        let Mode::Engaged { gap, regime } = self.mode else {
+            return None;
+        };
+        let now = self.p.law.regime_at(self.s.rel);
+        if now == regime {
+            return None;
         }
+        let theta = self.s.rel.theta;
+        self.s.e_loss += self.p.law.potential(regime, theta) - self.p.law.potential(now, theta);
+        self.mode = Mode::Engaged { gap, regime: now };
+        Some(Transition {
+            from: regime.name(),
+            to: now.name(),
+        })
     }
 
     /// Decides the discrete state at `self.t`, one part per pass, logging each change.
@@ -682,43 +790,82 @@ impl DynamicBacklash {
     }
 
     /// The indicators while the teeth are not latched, at relative state `rel` and linkage
-    /// position `x_e`; each non-negative while the discrete state holds.
+    /// position `x_e`; each non-negative while the discrete state holds. Their layout follows
+    /// the discrete state alone (the region is tracked where [`DynamicBacklash::tracks_region`]
+    /// held when it was decided), so that Model Exchange may compare them across its steps.
     fn unlatched_indicators(&self, rel: Relative, x_e: f64) -> Indicators {
         let mut ind = Indicators::NONE;
         let g = &self.p.geometry;
-        if self.tracks_region() {
+        let over = latched::unlatch_indicator(g, x_e);
+        let Some(port) = &self.p.port else {
+            // With the physical signal the overlap is reached exactly while the teeth are
+            // blocked (they engage where it is reached in a gap): the region, and the overlap
+            // falling below the threshold; disengaged, the overlap reaching it (constant over a
+            // Co-Simulation step, where x_S is held; the importer's x_S moves in Model
+            // Exchange).
+            if self.mode == Mode::Blocked {
+                ind.extend(|out| {
+                    out[..2].copy_from_slice(&self.p.region_indicators(self.region, rel.theta));
+                    2
+                });
+                ind.push(over);
+            } else {
+                ind.push(-over);
+            }
+            return ind;
+        };
+        let link = &self.link;
+        if !link.before_teeth {
             ind.extend(|out| {
                 out[..2].copy_from_slice(&self.p.region_indicators(self.region, rel.theta));
                 2
             });
         }
-        if let Some(port) = &self.p.port {
-            let link = &self.link;
-            let f = self.f_e();
-            ind.extend(|out| {
-                port.linkage
-                    .linkage(link.raised)
-                    .indicators(link.stop, x_e, f, out)
-            });
-            let over = latched::unlatch_indicator(g, x_e);
-            if link.before_teeth {
-                ind.push(g.g - x_e);
+        let f = self.f_e();
+        ind.extend(|out| {
+            port.linkage
+                .linkage(link.raised)
+                .indicators(link.stop, x_e, f, out)
+        });
+        if link.before_teeth {
+            ind.push(g.g - x_e);
+        } else {
+            ind.push(x_e - g.g);
+            let dwt = port.linkage.delta_w_threshold;
+            if link.fast {
+                ind.push(link.side * rel.w - dwt);
             } else {
-                ind.push(x_e - g.g);
-                let dwt = port.linkage.delta_w_threshold;
-                if link.fast {
-                    ind.push(link.side * rel.w - dwt);
-                } else {
-                    ind.push(dwt - rel.w);
-                    ind.push(dwt + rel.w);
-                }
-                // The overlap reaching the threshold (the teeth latch there), unless the
-                // blocking stop is up.
-                if !link.raised {
-                    ind.push(-over);
-                }
+                ind.push(dwt - rel.w);
+                ind.push(dwt + rel.w);
+            }
+            // The overlap reaching the threshold (the teeth latch there), unless the blocking
+            // stop is up.
+            if !link.raised {
+                ind.push(-over);
             }
         }
+        ind
+    }
+
+    /// Every indicator of the discrete state at relative state `rel` (in the latched gap while
+    /// engaged) and linkage position `x_e`: latched, the contact regime's, the linkage's stops
+    /// (with the tooth friction) and the overlap above the threshold; else
+    /// [`DynamicBacklash::unlatched_indicators`].
+    fn indicators_at(&self, rel: Relative, x_e: f64) -> Indicators {
+        let Mode::Engaged { regime, .. } = self.mode else {
+            return self.unlatched_indicators(rel, x_e);
+        };
+        let mut ind = Indicators::NONE;
+        ind.extend(|out| self.p.law.indicators(regime, rel, out));
+        if let Some(port) = &self.p.port {
+            let v_e = self.contact(rel, x_e).v_e;
+            ind.extend(|out| {
+                port.linkage
+                    .open
+                    .indicators_at(self.link.stop, x_e, v_e, out)
+            });
+        }
+        ind.push(latched::unlatch_indicator(&self.p.geometry, x_e));
         ind
     }
 }
@@ -777,7 +924,7 @@ impl Running<DogVariables> for DynamicBacklash {
     fn write_outputs(&self, v: &mut DogVariables) {
         let (j_r, j_h) = (self.p.shafts.j_base, self.p.shafts.j_follower);
         let j = j_r + j_h;
-        let (dphi, tau) = (self.dphi(), self.torque());
+        let dphi = self.dphi();
         let s = &self.s;
         v.w_R = s.w_c - j_h / j * s.rel.w;
         v.w_H = s.w_c + j_r / j * s.rel.w;
@@ -785,56 +932,8 @@ impl Running<DogVariables> for DynamicBacklash {
         v.phi_H = s.phi_c + j_r / j * dphi;
         v.w = s.rel.w;
         v.dphi = dphi;
-        v.tau = tau;
-        let x_e = self.x_e();
-        v.X = self.p.geometry.dir * x_e;
-        let held = self
-            .p
-            .port
-            .is_some_and(|port| self.link.raised && self.link.stop == Some(port.linkage.block));
-        v.mode = match self.mode {
-            Mode::Disengaged if held => 1,
-            Mode::Disengaged => 0,
-            Mode::Blocked => 1,
-            Mode::Engaged { regime, .. } if regime.in_contact() => 3,
-            Mode::Engaged { .. } => 2,
-        };
-        v.engaged = v.mode >= 2;
-        // The shafts turn together (up to the contact deflection) while the teeth push.
-        v.locked = v.mode == 3;
-        let damper = match self.mode {
-            Mode::Engaged { regime, .. } => self.p.law.damper_power(regime, s.rel),
-            _ => 0.0,
-        };
-        // The state derivatives (this model has no Model Exchange form; they are written for
-        // Co-Simulation's readers): the shafts under the external and contact torques, the
-        // dissipated power, the linkage's speed where it moves by its own dynamics.
-        v.der_phi_R = v.w_R;
-        v.der_phi_H = v.w_H;
-        v.der_w_R = (self.u.tau_r - tau) / j_r;
-        v.der_w_H = (self.u.tau_h + tau) / j_h;
-        v.der_T = 0.0;
-        (v.x_linkage, v.der_x_linkage) = (0.0, 0.0);
-        (v.F_linkage, v.P_loss) = match &self.p.port {
-            None => (0.0, damper),
-            Some(port) => {
-                // docs/design/dog.md section 6: the stop's force and the tooth friction, along the
-                // engaging direction against engagement (the stop's force as a magnitude,
-                // as in the friction approximation).
-                let friction = self.friction();
-                let link = &self.link;
-                let linkage: &Linkage = port.linkage.linkage(link.raised);
-                let (f, stop) = (self.f_e(), link.stop);
-                let v_e = linkage.velocity_with(stop, x_e, f, friction, None);
-                let f_stop = stop.map_or(0.0, |i| linkage.stop_force_at(i, x_e, v_e));
-                let f_tooth = friction.at(v_e);
-                (v.x_linkage, v.der_x_linkage) = (x_e, v_e);
-                (f_stop + f_tooth, damper + f_tooth * v_e)
-            }
-        };
-        v.der_E_loss = v.P_loss;
         v.E_loss = s.e_loss;
-        v.T = v.temperature_start;
+        self.write_teeth(s.rel, self.x_e(), v);
     }
 
     /// The shafts need no numerical integrator; the latched linkage's integrator steps.
@@ -843,8 +942,36 @@ impl Running<DogVariables> for DynamicBacklash {
     }
 
     fn save(&self) -> Result<Vec<u8>, String> {
-        let link = &self.link;
         encode(&Saved {
+            teeth: self.teeth(),
+            t: self.t,
+            s: self.s,
+        })
+    }
+
+    fn install(&mut self, state: &[u8]) -> Result<(), String> {
+        let saved: Saved = decode(state)?;
+        let s = &saved.s;
+        for (field, v) in [
+            ("t", saved.t),
+            ("s.phi_c", s.phi_c),
+            ("s.w_c", s.w_c),
+            ("s.rel.theta", s.rel.theta),
+            ("s.rel.w", s.rel.w),
+            ("s.e_loss", s.e_loss),
+        ] {
+            finite(field, v)?;
+        }
+        self.install_teeth(&saved.teeth)?;
+        (self.t, self.s) = (saved.t, saved.s);
+        Ok(())
+    }
+}
+
+impl DynamicBacklash {
+    fn teeth(&self) -> Teeth {
+        let link = &self.link;
+        Teeth {
             u: self.u,
             mode: self.mode,
             region: self.region,
@@ -857,29 +984,16 @@ impl Running<DogVariables> for DynamicBacklash {
                 side: link.side,
                 solver: link.solver.memory(),
             },
-            t: self.t,
-            s: self.s,
-        })
+        }
     }
 
-    /// Gaps must be numbered by whole numbers, the latched gap's centre one of them; the
-    /// linkage contact a stop of the linkage in use (the open one while latched, whose
-    /// blocking stop is down; none without the conserving port).
-    fn install(&mut self, state: &[u8]) -> Result<(), String> {
-        let saved: Saved = decode(state)?;
+    /// Takes `saved` over after checking it: gaps must be numbered by whole numbers, the
+    /// latched gap's centre one of them; the linkage contact a stop of the linkage in use (the
+    /// open one while latched, whose blocking stop is down; none without the conserving port).
+    fn install_teeth(&mut self, saved: &Teeth) -> Result<(), String> {
         running::held_inputs(&saved.u.named())?;
-        let (s, link) = (&saved.s, &saved.link);
-        for (field, v) in [
-            ("t", saved.t),
-            ("s.phi_c", s.phi_c),
-            ("s.w_c", s.w_c),
-            ("s.rel.theta", s.rel.theta),
-            ("s.rel.w", s.rel.w),
-            ("s.e_loss", s.e_loss),
-            ("link.x_e", link.x_e),
-        ] {
-            finite(field, v)?;
-        }
+        let link = &saved.link;
+        finite("link.x_e", link.x_e)?;
         let (Region::Gap(k) | Region::Tips(k)) = saved.region;
         if !(k.is_finite() && k.fract() == 0.0) {
             return Err(format!(
@@ -916,8 +1030,7 @@ impl Running<DogVariables> for DynamicBacklash {
         running::stop("link.stop", link.stop, linkage)?;
         running::sign("link.side", link.side)?;
         self.link.solver.install(&link.solver)?;
-        (self.u, self.mode, self.region, self.t, self.s) =
-            (saved.u, saved.mode, saved.region, saved.t, saved.s);
+        (self.u, self.mode, self.region) = (saved.u, saved.mode, saved.region);
         let l = &mut self.link;
         (l.x_e, l.stop, l.raised, l.before_teeth, l.fast, l.side) = (
             link.x_e,
