@@ -37,7 +37,8 @@ import pytest
 import scenarios  # scripts/ (conftest.py puts it on sys.path)
 
 from conftest import cone_lock, fmu_defaults
-from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F5_INPUTS, F5_PARAMS, f1_exact,
+from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F4_PARAMS, F4_STOP, F5_INPUTS,
+                                  F5_PARAMS, F6_VISC_PARAMS, F6_VISC_ROWS, VISC_PARAMS, f1_exact,
                                   f5_exact, held_inputs)
 from test_cone_configurations import LINKAGE_PARAMS, linkage_push
 from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, PORT_PARAMS, PS_STOP,
@@ -303,6 +304,26 @@ def test_dog_two_mode_engages_at_the_speed_threshold(dog_fmu_path):
     assert np.allclose(r["w_R"][:k], 100.0 - 20.0 * t, rtol=1e-8, atol=0)
 
 
+@pytest.mark.parametrize("h", [1e-4, 1e-5])
+def test_dog_two_mode_with_euler_engages_within_a_step_of_the_threshold(dog_fmu_path, h):
+    # As above with fmpy's Euler at step h: the accelerations are constant while free, so the
+    # speeds are exact; the engagement comes at the first step end past TM_TE, the merge keeps
+    # the angular momentum (to round-off), and afterwards the shafts turn together.
+    r = fmpy.simulate_fmu(str(dog_fmu_path), fmi_type="ModelExchange", solver="Euler",
+                          step_size=h, output_interval=h, start_values=TM_PARAMS,
+                          input=dog_inputs(dict(TM_TORQUES, S=1.0)), stop_time=0.5,
+                          output=DOG_OUTPUTS, record_events=False)
+    k = int(np.argmax(r["engaged"]))
+    assert r["time"][k - 1] < TM_TE <= r["time"][k] + 1e-12, (r["time"][k], TM_TE)
+    t = r["time"][:k]
+    assert np.allclose(r["w_R"][:k], 100.0 - 20.0 * t, rtol=0, atol=1e-11 * 100.0)
+    assert np.allclose(r["w_H"][:k], 90.0 + 15.0 * t, rtol=0, atol=1e-11 * 100.0)
+    momentum = J_R_DOG * r["w_R"] + J_H_DOG * r["w_H"]
+    impulse = (TM_TORQUES["tau_R"] + TM_TORQUES["tau_H"]) * r["time"]
+    assert np.allclose(momentum - impulse, momentum[0], rtol=0, atol=1e-11 * abs(momentum[0]))
+    assert np.all(r["w_R"][k:] == r["w_H"][k:])
+
+
 @pytest.mark.parametrize("case", sorted(SLIP_CASES))
 def test_dog_friction_approximation_slips_then_locks_at_the_closed_form(dog_fmu_path, case):
     wr0, wh0, *_ = SLIP_CASES[case]
@@ -490,22 +511,43 @@ def test_dog_model_exchange_matches_co_simulation(dog, name):
 SCENARIO_HORIZON = {"rattle": 0.1}
 
 
-@pytest.mark.parametrize("name", scenarios.names())
-def test_every_scenario_in_model_exchange_matches_co_simulation(cone, dog, name):
-    # The scenario's start values and inputs as Co-Simulation holds them over each step of its
-    # output interval (input events at the steps, so that Model Exchange sees the same inputs).
-    scenario = scenarios.load(name)
-    table = scenarios.read_input(name)
-    h = scenario["output_interval"]
-    stop = SCENARIO_HORIZON.get(name, scenario["stop_time"])
+def held_table(runner, table, h, stop):
+    """`table`'s inputs as Co-Simulation holds them over each step h, as an input table with an
+    input event at every step (so that Model Exchange sees the inputs Co-Simulation uses)."""
     steps = np.arange(0.0, stop - 0.5 * h, h)
     held = held_inputs(table, steps)
     values = [{n: float(held[n][k]) for n in held} for k in range(len(steps))]
+    return runner.input_table(*event_rows(steps[1:], values))
+
+
+@pytest.mark.parametrize("name", scenarios.names())
+def test_every_scenario_in_model_exchange_matches_co_simulation(cone, dog, name):
+    scenario = scenarios.load(name)
+    h = scenario["output_interval"]
+    stop = SCENARIO_HORIZON.get(name, scenario["stop_time"])
     runner = dog if scenario["fmu"] == "Dog" else cone
     quantities = DOG_QUANTITIES if scenario["fmu"] == "Dog" else CONE_QUANTITIES
-    rows = event_rows(steps[1:], values)
-    assert_model_exchange_matches(runner, scenario["start_values"], runner.input_table(*rows),
-                                  stop, h, quantities)
+    table = held_table(runner, scenarios.read_input(name), h, stop)
+    assert_model_exchange_matches(runner, scenario["start_values"], table, stop, h, quantities)
+
+
+# The Cone's acceptance cases that the closed-form tests above leave out (test_cone_acceptance.py):
+# the unlock by a torque ramp, viscous drag, and the run of slips, locks and unlocks under torque
+# steps, ramps and a normal force taken away and reapplied; the inputs held over 1 ms steps.
+CONE_CASES = {
+    "F4 unlock by an input ramp": (F4_PARAMS, [(0.0, dict(tau_B=0.0, N=120.0)),
+                                               (F4_STOP, dict(tau_B=100.0 * F4_STOP, N=120.0))],
+                                   F4_STOP),
+    "viscous drag": (VISC_PARAMS, [(0.0, F1_INPUTS)], 1.0),
+    "F6 slips, locks and unlocks": (F6_VISC_PARAMS, F6_VISC_ROWS, 1.2),
+}
+
+
+@pytest.mark.parametrize("name", CONE_CASES)
+def test_cone_model_exchange_matches_co_simulation(cone, name):
+    params, rows, stop = CONE_CASES[name]
+    table = held_table(cone, cone.input_table(*rows), 1e-3, stop)
+    assert_model_exchange_matches(cone, params, table, stop, 1e-3, CONE_QUANTITIES)
 
 
 def test_both_fmus_declare_their_states(cone_fmu_path, dog_fmu_path):
