@@ -538,6 +538,30 @@ fn a_forged_state_with_a_valid_checksum_is_rejected_when_inconsistent() {
     assert!(instance.deserialize_state(&bytes).is_ok());
 }
 
+#[test]
+fn a_forged_state_in_a_life_cycle_state_of_the_other_interface_is_rejected() {
+    // A Co-Simulation state after steps (StepComplete, 2, with a model), its life-cycle state
+    // rewritten to EventMode (8) or ContinuousTimeMode (9) with a valid checksum: a
+    // Co-Simulation instance restored into a Model Exchange mode could never leave it
+    // (fmi2DoStep is refused there).
+    let (mut instance, bytes) = cone_bytes();
+    let payload_start = 8 + 4 + 2 + Cone::description().guid.len() + 8;
+    assert_eq!(
+        bytes[payload_start], 2,
+        "StepComplete comes first in the payload"
+    );
+    for forged in [8, 9] {
+        let mut bad = bytes.clone();
+        bad[payload_start] = forged;
+        let m = rejection(&mut instance, &with_crc(bad));
+        assert!(
+            m.contains("does not match its content") && m.contains("for CoSimulation"),
+            "{m}"
+        );
+    }
+    assert!(instance.deserialize_state(&bytes).is_ok());
+}
+
 /// The reviewer's measurement (issue 14): real serialized states of the configurations of
 /// `support/forged.rs`, each payload byte in turn set to 11, 12, 0x80 and 0xFF with the CRC-32
 /// recomputed, then `fmi2DeSerializeFMUstate`, `fmi2SetFMUstate`, a few `fmi2DoStep` and every

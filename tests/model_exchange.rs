@@ -19,9 +19,17 @@ fn cone() -> &'static dyn Registered {
     models::find("Cone").expect("the Cone is registered")
 }
 
+fn dog() -> &'static dyn Registered {
+    models::find("Dog").expect("the Dog is registered")
+}
+
 /// The value reference of the Cone's variable `name`.
 fn vr(name: &str) -> u32 {
-    cone()
+    vr_of(cone(), name)
+}
+
+fn vr_of(model: &dyn Registered, name: &str) -> u32 {
+    model
         .variables()
         .iter()
         .find(|v| v.name == name)
@@ -30,7 +38,11 @@ fn vr(name: &str) -> u32 {
 }
 
 fn get_reals(c: fmi2Component, names: &[&str]) -> Vec<f64> {
-    let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+    get_reals_of(cone(), c, names)
+}
+
+fn get_reals_of(model: &dyn Registered, c: fmi2Component, names: &[&str]) -> Vec<f64> {
+    let vrs: Vec<u32> = names.iter().map(|n| vr_of(model, n)).collect();
     let mut out = vec![f64::NAN; vrs.len()];
     // SAFETY: a live instance, arrays of the length passed.
     let s = unsafe { fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
@@ -122,11 +134,123 @@ fn states_and_derivatives_read_as_their_variables_read() {
 }
 
 #[test]
+fn the_dog_backlash_models_states_and_derivatives_read_as_their_variables_read() {
+    // The backlash model's own Model Exchange form, with the conserving port pushed by F_S =
+    // 100 N, the teeth latched (an engaged start) and pressed beyond the positive flank: the
+    // contact torque, its damping, the tooth friction on the linkage all act.
+    let e = dog().exchange().expect("the Dog offers Model Exchange");
+    let states: Vec<&str> = e.states.iter().map(|(s, _)| *s).collect();
+    let ders: Vec<&str> = e.states.iter().map(|(_, d)| *d).collect();
+    let n = states.len();
+    let cb = common::callbacks(false);
+    let guid = CString::new(dog().guid()).expect("a GUID without NUL");
+    // SAFETY: valid strings and callbacks (living across the instance), arrays of the
+    // lengths passed, a live instance freed at the end.
+    unsafe {
+        let c = fmi2Instantiate(
+            c"me-backlash".as_ptr(),
+            fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            ptr::null(),
+            &*cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        let switches = [
+            vr_of(dog(), "torque_transmission_model"),
+            vr_of(dog(), "shift_linkage_model"),
+            vr_of(dog(), "initial_state"),
+        ];
+        assert_eq!(
+            fmi2SetInteger(c, switches.as_ptr(), 3, [3, 2, 2].as_ptr()),
+            OK
+        );
+        let f_s = vr_of(dog(), "F_S");
+        assert_eq!(fmi2SetReal(c, &f_s, 1, &100.0), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        let mut info = fmi2EventInfo::default();
+        assert_eq!(fmi2NewDiscreteStates(c, &mut info), OK);
+        assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
+        // 1e-4 rad beyond the flank (5 deg), closing at 2 rad/s, the linkage at full overlap.
+        let flank = 5.0_f64.to_radians();
+        let x = [0.3, 0.3 + flank + 1e-4, 50.0, 52.0, 1.0, 300.0, 0.0125];
+        assert_eq!(fmi2SetTime(c, 0.01), OK);
+        assert_eq!(fmi2SetContinuousStates(c, x.as_ptr(), n), OK);
+        let mut read = vec![f64::NAN; n];
+        assert_eq!(fmi2GetContinuousStates(c, read.as_mut_ptr(), n), OK);
+        assert_eq!(read, x, "the states as set");
+        assert_eq!(get_reals_of(dog(), c, &states), x, "the state variables");
+        // Engaged at the gap's centre, the teeth were in free play: a free-play indicator is
+        // negative beyond the flank, and the event decides the contact, whose spring holds
+        // k eps^2 / 2 = 0.05 J from then on (counted off E_loss, as a regime decided anew in
+        // Co-Simulation).
+        let mut z = [f64::NAN; 12];
+        assert_eq!(fmi2GetEventIndicators(c, z.as_mut_ptr(), z.len()), OK);
+        assert!(z.iter().any(|&z| z <= 0.0), "{z:?}");
+        assert_eq!(fmi2EnterEventMode(c), OK);
+        assert_eq!(fmi2NewDiscreteStates(c, &mut info), OK);
+        assert_eq!(info.valuesOfContinuousStatesChanged, 1);
+        assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
+        assert_eq!(fmi2GetContinuousStates(c, read.as_mut_ptr(), n), OK);
+        assert!((read[4] - (1.0 - 0.05)).abs() < 1e-12, "E_loss {}", read[4]);
+        assert_eq!(
+            (&read[..4], &read[5..]),
+            (&x[..4], &x[5..]),
+            "the others as they were"
+        );
+        assert_eq!(fmi2GetEventIndicators(c, z.as_mut_ptr(), z.len()), OK);
+        assert!(z.iter().all(|&z| z > 0.0), "{z:?}");
+        let x = read.clone();
+        let mut dx = vec![f64::NAN; n];
+        assert_eq!(fmi2GetDerivatives(c, dx.as_mut_ptr(), n), OK);
+        assert_eq!(get_reals_of(dog(), c, &ders), dx, "the der(...) variables");
+        assert_eq!((dx[0], dx[1]), (x[2], x[3]), "der(phi) = w");
+        // docs/design/dog.md section 4: spring and damper, k eps + C w = 1e7 1e-4 + 100 2 =
+        // 1200 N.m on the ring (the hub receives -1200), J = 0.01 each.
+        let tau = get_reals_of(dog(), c, &["tau"])[0];
+        assert!((tau + 1200.0).abs() < 1e-9, "tau = {tau}");
+        assert!((dx[2] - 1200.0 / 0.01).abs() < 1e-6 && (dx[3] + 1200.0 / 0.01).abs() < 1e-6);
+        // The damper's power C w^2 = 400 W and the tooth friction's on the moving linkage.
+        assert!(dx[4] > 400.0 && dx[6] > 0.0, "{dx:?}");
+        assert_eq!(dx[5], 0.0, "no thermal mass");
+        // Its FMU state through its bytes: taken here, the states changed, restored: the
+        // states, the contact regime and so the derivatives as they were.
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), OK);
+        let mut size = 0;
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+        let apart = [0.0, 0.0, 10.0, 20.0, 0.0, 300.0, 0.001];
+        assert_eq!(fmi2SetContinuousStates(c, apart.as_ptr(), n), OK);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut state),
+            OK
+        );
+        assert_eq!(fmi2SetFMUstate(c, state), OK);
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+        assert_eq!(fmi2GetContinuousStates(c, read.as_mut_ptr(), n), OK);
+        assert_eq!(read, x, "the states restored");
+        let mut again = vec![f64::NAN; n];
+        assert_eq!(fmi2GetDerivatives(c, again.as_mut_ptr(), n), OK);
+        assert_eq!(again, dx, "the derivatives restored");
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
 fn a_state_of_the_other_interface_is_refused_not_fatal() {
     // A terminated Co-Simulation Dog with the backlash model keeps its model, the exact event
     // loop, in its FMU state; a Model Exchange instance (whose backlash model is an ODE)
     // refuses it with a message, in a state both interfaces have.
-    let dog = models::find("Dog").expect("the Dog is registered");
+    let dog = dog();
     let guid = CString::new(dog.guid()).expect("a GUID without NUL");
     let cb = common::callbacks(false);
     let model = dog

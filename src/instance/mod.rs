@@ -507,7 +507,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// The model's Model Exchange form for call `f`, refused with a message where it has none
-    /// (no model, or one restored from a Co-Simulation state of a configuration without one).
+    /// (no model).
     fn exchange(&mut self, f: Function) -> Result<&mut dyn Exchange<M::Vars>, Status> {
         if exchange_in(&mut self.model).is_none() {
             return Err(self.fail(f, NO_EXCHANGE));

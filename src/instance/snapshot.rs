@@ -183,10 +183,11 @@ pub fn deserialize<M: Model>(bytes: &[u8], guid: &str) -> Result<Snapshot<M>, St
             Some(_)
         )
     );
-    if !consistent || !p.last_successful_time.is_finite() {
+    if !consistent || !p.experiment.interface.has(p.state) || !p.last_successful_time.is_finite() {
         return Err(format!(
-            "its life-cycle state {} does not match its content (a state this FMU cannot be in)",
-            p.state
+            "its life-cycle state {} does not match its content (a state this FMU cannot be in, \
+             for {:?})",
+            p.state, p.experiment.interface
         ));
     }
     let model = match &p.model {

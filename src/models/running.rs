@@ -3,7 +3,8 @@
 //! installs its dynamic state. The models integrated by Dormand-Prince are a [`Simulation`] of
 //! their hybrid system, which supplies only what is its own ([`System`]: its held inputs, its
 //! start, its outputs, its discrete state); the Dog's backlash model, solved exactly by its own
-//! event loop, implements [`Running`] itself.
+//! event loop, implements [`Running`] itself in Co-Simulation, and is a [`Simulation`] of its
+//! ODE in Model Exchange (`models::dog::backlash::ode`).
 //!
 //! # The dynamic state
 //! A serialized FMU state holds the variables and the dynamic state only

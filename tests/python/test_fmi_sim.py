@@ -1,4 +1,5 @@
-"""The FMUs run by `fmi-sim` (rust-fmi's command-line simulator), compared with fmpy.
+"""The FMUs run by `fmi-sim` (rust-fmi's command-line simulator), compared with fmpy, in
+Co-Simulation and in Model Exchange.
 
 scripts/test installs fmi-sim 0.7.0 into `.tools/` with `cargo install` (it builds Apache
 Arrow, about 5 minutes on two cores). Without it these tests fail, unless
@@ -14,6 +15,7 @@ master's choice, not the FMU's; the test pins it down so that a change on either
 import os
 import subprocess
 
+import fmpy
 import numpy as np
 import pandas as pd
 import pytest
@@ -37,12 +39,13 @@ def fmi_sim():
     return FMI_SIM
 
 
-def fmi_sim_run(fmi_sim, tmp_path, fmu, start_values, input_file, stop_time, step):
+def fmi_sim_run(fmi_sim, tmp_path, fmu, start_values, input_file, stop_time, step,
+                interface="co-simulation"):
     out = tmp_path / "fmi_sim.csv"
     cmd = [str(fmi_sim), "--model", str(fmu), "-o", str(out)]
     if input_file is not None:
         cmd += ["-i", str(input_file)]
-    cmd += ["co-simulation", "--step", repr(step), "-n", "0", "-f", repr(stop_time)]
+    cmd += [interface, "--step", repr(step), "-n", "0", "-f", repr(stop_time)]
     for name, value in start_values.items():
         cmd += ["--init-values", f"{name}={value}"]
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -97,3 +100,29 @@ def test_a_jump_in_the_input_takes_effect_one_step_later_in_fmi_sim(fmi_sim, tmp
     same_time = fmpy_file_run(CONE_FMU, start_values, at, 0.3, 1e-3)
     assert not np.allclose(theirs["F_N"].to_numpy(), same_time["F_N"], rtol=1e-6)
     assert_agree(theirs, fmpy_file_run(CONE_FMU, start_values, later, 0.3, 1e-3), RTOL)
+
+
+# Model Exchange: fmi-sim integrates by forward Euler at its step, recording a row before and
+# one after each event; fmpy's Euler at the same step (as its output interval). Both make the
+# same calls with the same arithmetic on the host's side (x + h dx), so the results agree to
+# rounding (measured: bit for bit).
+ME_CASES = {
+    "cone default engagement": (CONE_FMU, {}, 0.4),
+    "dog friction approximation slipping into the lock": (
+        DOG_FMU, {"torque_transmission_model": 2, "initial_state": 1, "w_H_start": 90.0,
+                  "T_max_const": 1.0}, 0.3),
+}
+
+
+@pytest.mark.parametrize("case", ME_CASES)
+def test_fmi_sim_model_exchange_agrees_with_fmpy_euler(case, fmi_sim, tmp_path):
+    fmu, start_values, stop_time = ME_CASES[case]
+    theirs = fmi_sim_run(fmi_sim, tmp_path, fmu, start_values, None, stop_time, 1e-3,
+                         interface="model-exchange")
+    assert theirs["time"].duplicated().any(), "fmi-sim recorded the events"
+    theirs = theirs.drop_duplicates("time", keep="last").reset_index(drop=True)
+    ours = fmpy.simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="Euler", step_size=1e-3,
+                             output_interval=1e-3, stop_time=stop_time, start_values=start_values,
+                             record_events=False)
+    assert len(set(ours["mode"])) >= 2, "the run changes mode"
+    assert_agree(theirs, ours, RTOL)

@@ -429,11 +429,7 @@ ME_NEAR_EVENT = 1e-6
 ME_RTOL_RESULT = 1e-7
 
 
-def transitions(log):
-    return [(t, old, new) for t, old, new in logged_events(log)]
-
-
-def away(t, times, near):
+def apart_from(t, times, near):
     """Rows farther than `near` from every time."""
     return np.all([np.abs(t - te) > near for te in times], axis=0)
 
@@ -446,21 +442,25 @@ def assert_model_exchange_matches(runner, params, table, stop, h, quantities):
     cs = runner.simulate(params, table, h, stop, log=cs_log)
     me = runner.simulate(params, table, h, stop, log=me_log, fmi_type="ModelExchange",
                          solver="CVode", relative_tolerance=ME_RTOL, record_events=False)
-    cs_events, me_events = transitions(cs_log), transitions(me_log)
+    cs_events, me_events = logged_events(cs_log), logged_events(me_log)
     assert cs_events, "the run changes its discrete state"
-    # Every state Co-Simulation enters, Model Exchange enters at the same time. It may decide
-    # a part of the discrete state at an instant of its own where Co-Simulation changed it
-    # silently with another (the w_tol band beside a lock), or pass through a regime for
-    # 1e-16 s that Co-Simulation's location tolerance (1e-13 s) steps over.
+    # Every state Co-Simulation enters, Model Exchange enters at the same time. Besides, it
+    # may only pass through a regime for 1e-16 s where Co-Simulation's location tolerance
+    # (1e-13 s) steps over it, or let the slip enter the w_tol band at an instant of its own
+    # where Co-Simulation decides the band with the lock that follows (measured: 0.2-1.6 us
+    # before it).
     unmatched = list(me_events)
     for t_cs, _, new in cs_events:
         near = [e for e in unmatched if e[2] == new and abs(e[0] - t_cs) <= ME_EVENT_TIME_TOL]
         assert near, f"-> {new} at t = {t_cs}: not so in Model Exchange, {me_events}"
         unmatched.remove(near[0])
+    for t_me, old, new in unmatched:
+        at_a_cs_event = min(abs(t_me - e[0]) for e in cs_events) <= ME_EVENT_TIME_TOL
+        assert at_a_cs_event or new == "|w| within w_tol", (t_me, old, new, cs_events)
     assert np.array_equal(cs["time"], me["time"])
     t = table["time"]
     jumps = t[:-1][np.diff(t) == 0]
-    apart = away(cs["time"], [e[0] for e in cs_events] + list(jumps), ME_NEAR_EVENT)
+    apart = apart_from(cs["time"], [e[0] for e in cs_events] + list(jumps), ME_NEAR_EVENT)
     assert np.array_equal(cs["mode"][apart], me["mode"][apart])
     for quantity, scale in quantities.items():
         scale = scale or max(1.0, np.max(np.abs(cs[quantity])))

@@ -16,7 +16,7 @@ pub mod two_mode;
 
 use crate::instance::{Experiment, Interface, Model};
 use crate::integrator::MAX_INDICATORS;
-use crate::integrator::Simulation;
+use crate::integrator::{Dopri5, Simulation};
 use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
 use crate::model_variables;
 use crate::models::friction_clutch;
@@ -353,6 +353,19 @@ fn write_rates(dx: &[f64; 6], linkage: (f64, f64), v: &mut DogVariables) {
     v.der_E_loss = dx[e_loss];
     v.der_T = dx[temp];
     (v.x_linkage, v.der_x_linkage) = linkage;
+}
+
+/// The integrator of a Dog model without a thermal mass, in the shared state layout (`PHI_R ..
+/// TEMP`) from the start speeds `w_r`, `w_h` and temperature `temp`: the speeds and the energy
+/// in its error norm, the angles and the constant temperature not (in Model Exchange these set
+/// the states' nominals).
+fn shaft_solver(rtol: f64, (w_r, w_h): (f64, f64), v: &DogVariables, temp: f64) -> Dopri5<6> {
+    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
+    Dopri5::new(
+        rtol,
+        [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
+        [false, false, true, true, true, false],
+    )
 }
 
 /// The two shafts of `v`, checked.

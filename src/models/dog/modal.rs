@@ -22,14 +22,14 @@
 //! linkage's own friction is not part of them.
 
 use crate::instance::Experiment;
-use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
+use crate::integrator::{Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
 use crate::physics::shafts::Shafts;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::write_rates;
-use super::{DogVariables, Geometry, shafts, start_speeds};
+use super::{DogVariables, Geometry, shaft_solver, shafts, start_speeds};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::*;
 
@@ -446,7 +446,6 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dyn
     let (w_r, w_h) = start_speeds(v, false)?;
     let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
     let rtol = experiment.tolerance;
-    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
     let x_e0 = p.geometry.dir * v.delta_p_start;
     let temp = finite("temperature_start", v.temperature_start)?;
     Ok(Simulation {
@@ -464,11 +463,7 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Dyn
         },
         t: experiment.start_time,
         x: [0.0, phi_h, w_r, w_h, 0.0, temp],
-        solver: Dopri5::new(
-            rtol,
-            [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
-            [false, false, true, true, true, false],
-        ),
+        solver: shaft_solver(rtol, (w_r, w_h), v, temp),
         settled: None,
     })
 }

@@ -8,17 +8,15 @@
 //! conserving angular momentum; the impact loss goes to `E_loss`.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Exact, Hybrid, Indicators, Rhs, Simulation, StepError, Transition,
-};
+use crate::integrator::{Exact, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::shafts::{Motion, Shafts};
 use serde::{Deserialize, Serialize};
 
 use super::write_rates;
-use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shafts, start_speeds};
+use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shaft_solver, shafts, start_speeds};
 use crate::models::friction_clutch;
 use crate::models::running::{self, System};
-use crate::models::shared::{HeldInputs, finite, positive, shaft_tolerances};
+use crate::models::shared::{HeldInputs, finite, positive};
 
 const PHI_R: usize = 0;
 const PHI_H: usize = 1;
@@ -213,7 +211,6 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Two
     let (w_r, w_h) = start_speeds(v, false)?;
     let phi_h = finite("delta_phi_start", v.delta_phi_start)?;
     let rtol = experiment.tolerance;
-    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
     let temp = p.temperature_start;
     Ok(Simulation {
         sys: Clutch {
@@ -224,11 +221,7 @@ pub(super) fn configure(v: &DogVariables, experiment: &Experiment) -> Result<Two
         },
         t: experiment.start_time,
         x: [0.0, phi_h, w_r, w_h, 0.0, temp],
-        solver: Dopri5::new(
-            rtol,
-            [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
-            [false, false, true, true, true, false],
-        ),
+        solver: shaft_solver(rtol, (w_r, w_h), v, temp),
         settled: None,
     })
 }

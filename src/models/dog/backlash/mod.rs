@@ -501,6 +501,16 @@ impl DynamicBacklash {
         }
     }
 
+    /// The shafts' accelerations `(dw_R/dt, dw_H/dt)` under the external torques and the
+    /// contact torque `tau` on the hub.
+    fn accelerations_under(&self, tau: f64) -> (f64, f64) {
+        let s = &self.p.shafts;
+        (
+            (self.u.tau_r - tau) / s.j_base,
+            (self.u.tau_h + tau) / s.j_follower,
+        )
+    }
+
     /// Writes what follows from the discrete state, the relative state `rel` and the linkage
     /// position `x_e` into `v` (after the shafts' speeds): the torque, the linkage's outputs,
     /// the modes, the losses, and the state derivatives (the shafts under the external and
@@ -526,11 +536,9 @@ impl DynamicBacklash {
         v.locked = v.mode == 3;
         (v.F_linkage, v.P_loss) = (c.f_linkage, c.p_loss);
         v.T = v.temperature_start;
-        let s = &self.p.shafts;
         v.der_phi_R = v.w_R;
         v.der_phi_H = v.w_H;
-        v.der_w_R = (self.u.tau_r - c.tau) / s.j_base;
-        v.der_w_H = (self.u.tau_h + c.tau) / s.j_follower;
+        (v.der_w_R, v.der_w_H) = self.accelerations_under(c.tau);
         v.der_E_loss = c.p_loss;
         v.der_T = 0.0;
         (v.x_linkage, v.der_x_linkage) = match self.p.port {
@@ -558,14 +566,10 @@ impl DynamicBacklash {
         }
     }
 
-    /// The contact regime follows the state: re-decided at every communication point, as any
-    /// discrete state is (docs/design/numerics.md), with the stored energy accounted for.
-    fn redecide_regime(&mut self) {
-        let _ = self.next_regime();
-    }
-
     /// The contact regime of the relative state, decided from scratch while latched, with
-    /// the stored energy accounted for; the change, if there is one.
+    /// the stored energy accounted for; the change, if there is one. It follows the state:
+    /// re-decided at every communication point, as any discrete state is
+    /// (docs/design/numerics.md), and first at every event of Model Exchange.
     fn next_regime(&mut self) -> Option<Transition> {
         let Mode::Engaged { gap, regime } = self.mode else {
             return None;
@@ -887,7 +891,7 @@ impl Running<DogVariables> for DynamicBacklash {
     ) -> Result<(), String> {
         report.clear();
         self.u = Inputs::new(v);
-        self.redecide_regime();
+        let _ = self.next_regime();
         self.decide(report);
         let (a, a_c) = self.accelerations();
         let mut pieces = 0;

@@ -19,13 +19,13 @@
 //! solver, or explicit steps well below its period.
 
 use crate::instance::Experiment;
-use crate::integrator::{Dopri5, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
+use crate::integrator::{Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::models::friction_clutch;
 use crate::models::running::System;
-use crate::models::shared::{HeldInputs, finite, shaft_tolerances};
+use crate::models::shared::{HeldInputs, finite};
 use crate::physics::backlash::Relative;
 
-use super::super::{DogVariables, start_speeds};
+use super::super::{DogVariables, shaft_solver, start_speeds};
 use super::{DynamicBacklash, Inputs, Mode, Teeth};
 
 const PHI_R: usize = 0;
@@ -57,17 +57,12 @@ pub(in crate::models::dog) fn configure(
     let (w_r, w_h) = start_speeds(v, false)?;
     let temp = finite("temperature_start", v.temperature_start)?;
     let rtol = experiment.tolerance;
-    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
     Ok(Simulation {
         sys: Ode { m },
         t: experiment.start_time,
         x: [0.0, m.dphi(), w_r, w_h, 0.0, temp],
         // The importer integrates; these set the states' nominals.
-        solver: Dopri5::new(
-            rtol,
-            [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
-            [false, false, true, true, true, false],
-        ),
+        solver: shaft_solver(rtol, (w_r, w_h), v, temp),
         settled: None,
     })
 }
@@ -95,11 +90,9 @@ impl Ode {
 impl Rhs<NX> for Ode {
     fn derivatives(&self, _t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
         let c = self.m.contact(self.relative(x), self.m.x_e());
-        let s = &self.m.p.shafts;
         dx[PHI_R] = x[W_R];
         dx[PHI_H] = x[W_H];
-        dx[W_R] = (self.m.u.tau_r - c.tau) / s.j_base;
-        dx[W_H] = (self.m.u.tau_h + c.tau) / s.j_follower;
+        (dx[W_R], dx[W_H]) = self.m.accelerations_under(c.tau);
         dx[E_LOSS] = c.p_loss;
         dx[TEMP] = 0.0;
     }
