@@ -32,18 +32,7 @@ use crate::models::friction_clutch::{self, FrictionClutch};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::{self, *};
 
-const PHI_R: usize = 0;
-const PHI_H: usize = 1;
-const W_R: usize = 2;
-const W_H: usize = 3;
-const E_LOSS: usize = 4;
-/// Temperature of the thermal mass (constant without the thermal port).
-const TEMP: usize = 5;
-const NX: usize = 6;
-const _: () = assert!(matches!(
-    friction_clutch::SHAFT_STATE,
-    (PHI_R, PHI_H, W_R, W_H, E_LOSS, TEMP)
-));
+use super::state::*;
 
 /// Maximum transmitted torque: constant, or over temperature with the thermal port.
 // The table makes one variant large; boxing it would put the model state on the heap, and that

@@ -19,7 +19,6 @@ use crate::integrator::MAX_INDICATORS;
 use crate::integrator::{Dopri5, Simulation};
 use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
 use crate::model_variables;
-use crate::models::friction_clutch;
 use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
 use crate::variables::{EnumType, Meta, Num};
@@ -342,16 +341,36 @@ const ALL_KNOWNS: &[&str] = &[
 static DESCRIPTION: std::sync::LazyLock<Description<DogVariables>> =
     std::sync::LazyLock::new(|| Description::new(&INFO));
 
-/// Writes the state derivatives `dx` of a model integrated by Dormand-Prince (its state layout
-/// `PHI_R .. TEMP`, the Cone's) and the linkage state and its rate (`linkage`) into `v`.
-fn write_rates(dx: &[f64; 6], linkage: (f64, f64), v: &mut DogVariables) {
-    let (phi_r, phi_h, w_r, w_h, e_loss, temp) = friction_clutch::SHAFT_STATE;
-    v.der_phi_R = dx[phi_r];
-    v.der_phi_H = dx[phi_h];
-    v.der_w_R = dx[w_r];
-    v.der_w_H = dx[w_h];
-    v.der_E_loss = dx[e_loss];
-    v.der_T = dx[temp];
+/// The state layout the Dog's models share (in Model Exchange all four, before the linkage
+/// state; in Co-Simulation the three integrated by Dormand-Prince): the Cone's
+/// (`friction_clutch::SHAFT_STATE`), with the temperature always a state, constant without the
+/// thermal port.
+mod state {
+    use crate::models::friction_clutch;
+
+    pub const PHI_R: usize = 0;
+    pub const PHI_H: usize = 1;
+    pub const W_R: usize = 2;
+    pub const W_H: usize = 3;
+    pub const E_LOSS: usize = 4;
+    pub const TEMP: usize = 5;
+    pub const NX: usize = 6;
+    const _: () = assert!(matches!(
+        friction_clutch::SHAFT_STATE,
+        (PHI_R, PHI_H, W_R, W_H, E_LOSS, TEMP)
+    ));
+}
+
+/// Writes the state derivatives `dx` of a model integrated by Dormand-Prince (the layout of
+/// [`state`]) and the linkage state and its rate (`linkage`) into `v`.
+fn write_rates(dx: &[f64; state::NX], linkage: (f64, f64), v: &mut DogVariables) {
+    use state::*;
+    v.der_phi_R = dx[PHI_R];
+    v.der_phi_H = dx[PHI_H];
+    v.der_w_R = dx[W_R];
+    v.der_w_H = dx[W_H];
+    v.der_E_loss = dx[E_LOSS];
+    v.der_T = dx[TEMP];
     (v.x_linkage, v.der_x_linkage) = linkage;
 }
 

@@ -33,15 +33,7 @@ use super::{DogVariables, Geometry, shaft_solver, shafts, start_speeds};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::*;
 
-const PHI_R: usize = 0;
-const PHI_H: usize = 1;
-const W_R: usize = 2;
-const W_H: usize = 3;
-const E_LOSS: usize = 4;
-/// The temperature: constant (no thermal mass), a state so that the Dog's models share one
-/// state layout in Model Exchange.
-const TEMP: usize = 5;
-const NX: usize = 6;
+use super::state::*;
 
 /// The linkage of each mode: its friction and the stops that can touch it.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,25 +12,12 @@ use crate::integrator::{Exact, Hybrid, Indicators, Rhs, Simulation, StepError, T
 use crate::physics::shafts::{Motion, Shafts};
 use serde::{Deserialize, Serialize};
 
+use super::state::*;
 use super::write_rates;
 use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shaft_solver, shafts, start_speeds};
 use crate::models::friction_clutch;
 use crate::models::running::{self, System};
 use crate::models::shared::{HeldInputs, finite, positive};
-
-const PHI_R: usize = 0;
-const PHI_H: usize = 1;
-const W_R: usize = 2;
-const W_H: usize = 3;
-const E_LOSS: usize = 4;
-/// The temperature: constant (no thermal mass), a state so that the Dog's models share one
-/// state layout in Model Exchange.
-const TEMP: usize = 5;
-const NX: usize = 6;
-const _: () = assert!(matches!(
-    friction_clutch::SHAFT_STATE,
-    (PHI_R, PHI_H, W_R, W_H, E_LOSS, TEMP)
-));
 
 /// How the engagement is commanded.
 #[derive(Clone, Copy, Debug, PartialEq)]

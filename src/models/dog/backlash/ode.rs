@@ -20,26 +20,13 @@
 
 use crate::instance::Experiment;
 use crate::integrator::{Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
-use crate::models::friction_clutch;
 use crate::models::running::System;
 use crate::models::shared::{HeldInputs, finite};
 use crate::physics::backlash::Relative;
 
+use super::super::state::*;
 use super::super::{DogVariables, shaft_solver, start_speeds};
 use super::{DynamicBacklash, Inputs, Mode, Teeth};
-
-const PHI_R: usize = 0;
-const PHI_H: usize = 1;
-const W_R: usize = 2;
-const W_H: usize = 3;
-const E_LOSS: usize = 4;
-/// The temperature: constant (the backlash model has no thermal mass).
-const TEMP: usize = 5;
-const NX: usize = 6;
-const _: () = assert!(matches!(
-    friction_clutch::SHAFT_STATE,
-    (PHI_R, PHI_H, W_R, W_H, E_LOSS, TEMP)
-));
 
 /// The backlash model as a hybrid ODE ([`crate::integrator::Hybrid`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
