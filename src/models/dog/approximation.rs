@@ -27,7 +27,7 @@ use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
 use super::port::{ConservingPort, teeth_name};
-use super::{DogVariables, Geometry, shafts, start_speeds, write_rates};
+use super::{DogVariables, Geometry, shafts, start_speeds, write_rates, write_shafts};
 use crate::models::friction_clutch::{self, FrictionClutch};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::{self, *};
@@ -629,12 +629,7 @@ impl System<NX> for Clutch {
     fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
         let q = self.quantities(t, x);
         let locked = self.mode.clutch == ClutchMode::Locked;
-        v.w_R = x[W_R];
-        v.w_H = x[W_H];
-        v.phi_R = x[PHI_R];
-        v.phi_H = x[PHI_H];
-        v.w = q.w;
-        v.dphi = x[PHI_H] - x[PHI_R];
+        write_shafts(x, v);
         v.tau = q.tau;
         v.X = self.p.geometry.dir * q.x_e;
         v.engaged = q.tau_max > 0.0;

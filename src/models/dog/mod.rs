@@ -361,6 +361,18 @@ mod state {
     ));
 }
 
+/// Writes the shafts' outputs of the state `x` (the layout of [`state`]) into `v`: speeds,
+/// angles, and their differences.
+fn write_shafts(x: &[f64; state::NX], v: &mut DogVariables) {
+    use state::*;
+    v.w_R = x[W_R];
+    v.w_H = x[W_H];
+    v.phi_R = x[PHI_R];
+    v.phi_H = x[PHI_H];
+    v.w = x[W_H] - x[W_R];
+    v.dphi = x[PHI_H] - x[PHI_R];
+}
+
 /// Writes the state derivatives `dx` of a model integrated by Dormand-Prince (the layout of
 /// [`state`]) and the linkage state and its rate (`linkage`) into `v`.
 fn write_rates(dx: &[f64; state::NX], linkage: (f64, f64), v: &mut DogVariables) {

@@ -28,8 +28,8 @@ use crate::physics::shafts::Shafts;
 use crate::variables::Num;
 use serde::{Deserialize, Serialize};
 
-use super::write_rates;
 use super::{DogVariables, Geometry, shaft_solver, shafts, start_speeds};
+use super::{write_rates, write_shafts};
 use crate::models::running::{self, HeldMode, System};
 use crate::models::shared::*;
 
@@ -493,12 +493,7 @@ impl System<NX> for Clutch {
 
     fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
         let engaged = self.mode.phase == Phase::Engaged;
-        v.w_R = x[W_R];
-        v.w_H = x[W_H];
-        v.phi_R = x[PHI_R];
-        v.phi_H = x[PHI_H];
-        v.w = x[W_H] - x[W_R];
-        v.dphi = x[PHI_H] - x[PHI_R];
+        write_shafts(x, v);
         v.tau = if engaged { self.required_torque() } else { 0.0 };
         let x_e = self.x_e(t);
         v.X = self.p.geometry.dir * x_e;

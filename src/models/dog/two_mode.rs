@@ -13,8 +13,8 @@ use crate::physics::shafts::{Motion, Shafts};
 use serde::{Deserialize, Serialize};
 
 use super::state::*;
-use super::write_rates;
 use super::{DogVariables, Geometry, TwoModeShiftLinkageModel, shaft_solver, shafts, start_speeds};
+use super::{write_rates, write_shafts};
 use crate::models::friction_clutch;
 use crate::models::running::{self, System};
 use crate::models::shared::{HeldInputs, finite, positive};
@@ -245,12 +245,7 @@ impl System<NX> for Clutch {
     }
 
     fn write_outputs(&self, t: f64, x: &[f64; NX], v: &mut DogVariables) {
-        v.w_R = x[W_R];
-        v.w_H = x[W_H];
-        v.phi_R = x[PHI_R];
-        v.phi_H = x[PHI_H];
-        v.w = x[W_H] - x[W_R];
-        v.dphi = x[PHI_H] - x[PHI_R];
+        write_shafts(x, v);
         v.tau = if self.engaged {
             self.required_torque()
         } else {

@@ -25,7 +25,7 @@ use crate::models::shared::{HeldInputs, finite};
 use crate::physics::backlash::Relative;
 
 use super::super::state::*;
-use super::super::{DogVariables, shaft_solver, start_speeds};
+use super::super::{DogVariables, shaft_solver, start_speeds, write_shafts};
 use super::{DynamicBacklash, Inputs, Mode, Teeth};
 
 /// The backlash model as a hybrid ODE ([`crate::integrator::Hybrid`]).
@@ -131,12 +131,7 @@ impl System<NX> for Ode {
     }
 
     fn write_outputs(&self, _t: f64, x: &[f64; NX], v: &mut DogVariables) {
-        v.w_R = x[W_R];
-        v.w_H = x[W_H];
-        v.phi_R = x[PHI_R];
-        v.phi_H = x[PHI_H];
-        v.w = x[W_H] - x[W_R];
-        v.dphi = x[PHI_H] - x[PHI_R];
+        write_shafts(x, v);
         v.E_loss = x[E_LOSS];
         self.m.write_teeth(self.relative(x), self.m.x_e(), v);
         v.T = x[TEMP];
