@@ -50,6 +50,46 @@ fn get_reals_of(model: &dyn Registered, c: fmi2Component, names: &[&str]) -> Vec
     out
 }
 
+/// A Model Exchange instance of `model` in Continuous-Time Mode, initialized with the Integer
+/// values `ints` and the Real values `reals` (by name) set.
+///
+/// # Safety
+/// `cb` must live as long as the instance.
+unsafe fn continuous(
+    model: &dyn Registered,
+    cb: &fmi2CallbackFunctions,
+    ints: &[(&str, i32)],
+    reals: &[(&str, f64)],
+) -> fmi2Component {
+    let guid = CString::new(model.guid()).expect("a GUID without NUL");
+    // SAFETY: valid strings and callbacks (the caller's promise), arrays of the lengths passed.
+    unsafe {
+        let c = fmi2Instantiate(
+            c"me-consistency".as_ptr(),
+            fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            ptr::null(),
+            cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        for &(name, value) in ints {
+            assert_eq!(fmi2SetInteger(c, &vr_of(model, name), 1, &value), OK);
+        }
+        for &(name, value) in reals {
+            assert_eq!(fmi2SetReal(c, &vr_of(model, name), 1, &value), OK);
+        }
+        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        let mut info = fmi2EventInfo::default();
+        assert_eq!(fmi2NewDiscreteStates(c, &mut info), OK);
+        assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
+        c
+    }
+}
+
 #[test]
 fn the_state_and_derivative_lists_name_each_state_and_its_der_variable() {
     let e = cone().exchange().expect("the Cone offers Model Exchange");
@@ -67,31 +107,17 @@ fn states_and_derivatives_read_as_their_variables_read() {
     let ders: Vec<&str> = e.states.iter().map(|(_, d)| *d).collect();
     let n = states.len();
     let cb = common::callbacks(false);
-    let guid = CString::new(cone().guid()).expect("a GUID without NUL");
     // PhysicalSignal (X stays 0) and ConservingPort pushed by F_S = 100 N.
     for (linkage, x_link) in [(1, 0.0), (2, 1e-3)] {
         // SAFETY: valid strings and callbacks (living across the instance), arrays of the
         // lengths passed, a live instance freed at the end.
         unsafe {
-            let c = fmi2Instantiate(
-                c"me-consistency".as_ptr(),
-                fmi2Type_fmi2ModelExchange,
-                guid.as_ptr(),
-                ptr::null(),
-                &*cb,
-                0,
-                0,
+            let c = continuous(
+                cone(),
+                &cb,
+                &[("shift_linkage_model", linkage)],
+                &[("F_S", 100.0)],
             );
-            assert!(!c.is_null());
-            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-            assert_eq!(fmi2EnterInitializationMode(c), OK);
-            let (model, f_s) = (vr("shift_linkage_model"), vr("F_S"));
-            assert_eq!(fmi2SetInteger(c, &model, 1, &linkage), OK);
-            assert_eq!(fmi2SetReal(c, &f_s, 1, &100.0), OK);
-            assert_eq!(fmi2ExitInitializationMode(c), OK);
-            let mut info = fmi2EventInfo::default();
-            assert_eq!(fmi2NewDiscreteStates(c, &mut info), OK);
-            assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
             // A slipping state away from the start, the linkage part way.
             let mut x = [0.3, -0.2, 120.0, 40.0, 5.0, 300.0, x_link];
             assert_eq!(fmi2SetTime(c, 0.01), OK);
@@ -143,37 +169,16 @@ fn the_dog_backlash_models_states_and_derivatives_read_as_their_variables_read()
     let ders: Vec<&str> = e.states.iter().map(|(_, d)| *d).collect();
     let n = states.len();
     let cb = common::callbacks(false);
-    let guid = CString::new(dog().guid()).expect("a GUID without NUL");
     // SAFETY: valid strings and callbacks (living across the instance), arrays of the
     // lengths passed, a live instance freed at the end.
     unsafe {
-        let c = fmi2Instantiate(
-            c"me-backlash".as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            ptr::null(),
-            &*cb,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
         let switches = [
-            vr_of(dog(), "torque_transmission_model"),
-            vr_of(dog(), "shift_linkage_model"),
-            vr_of(dog(), "initial_state"),
+            ("torque_transmission_model", 3),
+            ("shift_linkage_model", 2),
+            ("initial_state", 2),
         ];
-        assert_eq!(
-            fmi2SetInteger(c, switches.as_ptr(), 3, [3, 2, 2].as_ptr()),
-            OK
-        );
-        let f_s = vr_of(dog(), "F_S");
-        assert_eq!(fmi2SetReal(c, &f_s, 1, &100.0), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        let c = continuous(dog(), &cb, &switches, &[("F_S", 100.0)]);
         let mut info = fmi2EventInfo::default();
-        assert_eq!(fmi2NewDiscreteStates(c, &mut info), OK);
-        assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
         // 1e-4 rad beyond the flank (5 deg), closing at 2 rad/s, the linkage at full overlap.
         let flank = 5.0_f64.to_radians();
         let x = [0.3, 0.3 + flank + 1e-4, 50.0, 52.0, 1.0, 300.0, 0.0125];
