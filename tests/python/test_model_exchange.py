@@ -531,6 +531,51 @@ def test_every_scenario_in_model_exchange_matches_co_simulation(cone, dog, name)
     assert_model_exchange_matches(runner, scenario["start_values"], table, stop, h, quantities)
 
 
+# fmpy's Euler solver on every case and scenario above but the backlash model's (its tooth
+# contact rings at 44721 rad/s: explicit Euler is unstable above h = 2 beta / omega^2 = 1e-5 s
+# and needs 1e-7 s for 1 %, test_dog_backlash_impact_with_euler_converges_to_the_closed_form),
+# at steps h_e of a quarter and a sixteenth of the output interval, against Co-Simulation at
+# the rows common to both, away from Co-Simulation's events by two of the longer steps (Euler
+# finds an event at the first step end past it). Euler is of first order, its error of the
+# form h_e times a rate: an event found up to a step late, left sums of the rates. At the
+# shorter steps each state stays within 4 h_e times its largest rate in the run (measured: at
+# most 1.5), and no error grows as the steps shrink (four times shorter steps took 1/1.8 to
+# 1/7 of it where the motion is not exact; exact motions stay at round-off, 1e-10 of the
+# scale).
+EULER_STATES = {"Dog": ("w_R", "w_H", "phi_R", "phi_H", "E_loss", "T"),
+                "Cone": ("w_B", "w_F", "phi_B", "phi_F", "E_loss", "T")}
+
+
+def assert_euler_converges(runner, fmu, params, table, stop, h):
+    cs_log = []
+    cs = runner.simulate(params, table, h, stop, log=cs_log)
+    events = [e[0] for e in logged_events(cs_log)]
+    errors = []
+    for h_e in (h / 4, h / 16):
+        me = fmpy.simulate_fmu(runner.unzipdir, model_description=runner.model_description,
+                               fmi_type="ModelExchange", solver="Euler", step_size=h_e,
+                               output_interval=h_e, start_values=dict(params), input=table,
+                               stop_time=stop, record_events=False)
+        rows = np.rint(cs["time"] / h_e).astype(int)
+        assert np.allclose(me["time"][rows], cs["time"], rtol=0, atol=1e-9)
+        apart = apart_from(cs["time"], events, 2 * h / 4)
+        assert np.count_nonzero(apart) >= 10
+        errors.append({q: np.max(np.abs(me[q][rows] - cs[q])[apart]) for q in EULER_STATES[fmu]})
+    for q in EULER_STATES[fmu]:
+        scale = max(1.0, np.max(np.abs(cs[q])))
+        coarse, fine = errors[0][q], errors[1][q]
+        rate = np.max(np.abs(np.diff(cs[q]) / np.diff(cs["time"])))
+        floor = 1e-10 * scale
+        assert fine <= 4 * (h / 16) * rate + floor, f"{q}: {fine:.3e}, rate {rate:.3e}"
+        assert fine <= 1.1 * coarse + floor, f"{q}: {coarse:.3e} -> {fine:.3e}"
+
+
+@pytest.mark.parametrize("name", [n for n in DOG_CASES if "backlash" not in n])
+def test_dog_cases_with_euler_converge_to_co_simulation(dog, name):
+    params, rows, stop, h = DOG_CASES[name]
+    assert_euler_converges(dog, "Dog", params, dog.input_table(*rows), stop, h)
+
+
 # The Cone's acceptance cases that the closed-form tests above leave out (test_cone_acceptance.py):
 # the unlock by a torque ramp, viscous drag, and the run of slips, locks and unlocks under torque
 # steps, ramps and a normal force taken away and reapplied; the inputs held over 1 ms steps.
@@ -548,6 +593,22 @@ def test_cone_model_exchange_matches_co_simulation(cone, name):
     params, rows, stop = CONE_CASES[name]
     table = held_table(cone, cone.input_table(*rows), 1e-3, stop)
     assert_model_exchange_matches(cone, params, table, stop, 1e-3, CONE_QUANTITIES)
+
+
+@pytest.mark.parametrize("name", CONE_CASES)
+def test_cone_cases_with_euler_converge_to_co_simulation(cone, name):
+    params, rows, stop = CONE_CASES[name]
+    table = held_table(cone, cone.input_table(*rows), 1e-3, stop)
+    assert_euler_converges(cone, "Cone", params, table, stop, 1e-3)
+
+
+@pytest.mark.parametrize("name", [n for n in scenarios.names() if n != "rattle"])
+def test_scenarios_with_euler_converge_to_co_simulation(cone, dog, name):
+    scenario = scenarios.load(name)
+    h, stop = scenario["output_interval"], scenario["stop_time"]
+    runner = dog if scenario["fmu"] == "Dog" else cone
+    table = held_table(runner, scenarios.read_input(name), h, stop)
+    assert_euler_converges(runner, scenario["fmu"], scenario["start_values"], table, stop, h)
 
 
 def test_both_fmus_declare_their_states(cone_fmu_path, dog_fmu_path):
