@@ -148,6 +148,21 @@ def check_cone_model_exchange(r, _command):
     assert f"E_loss {closed['E_loss']:.4f} J" in README.read_text()
 
 
+def check_dog_backlash_model_exchange(r, _command):
+    """The tooth impact D1 (test_dog_dynamic.py) in Model Exchange with CVode at rtol 1e-12:
+    in the free play after the contact dphi = b + w_out (t - t_out); the closed form's
+    contact time and restitution to CVode's accuracy (measured: 5e-15 s and 2e-10)."""
+    b = math.radians(5.0)
+    after = r["time"] > 1e-4
+    w_out = float(r["w"][-1])
+    assert np.allclose(r["w"][after], w_out, rtol=0, atol=1e-9), "free play after the contact"
+    t_out = float(r["time"][-1] - (r["dphi"][-1] - b) / w_out)
+    assert t_out == pytest.approx(7.198710668e-5, abs=1e-12)
+    assert -w_out / 10.0 == pytest.approx(0.588190793, abs=1e-8)
+    assert (f"after {t_out * 1e5:.4f}e-5 s at -{-w_out / 10.0:.6f} times that speed"
+            in " ".join(README.read_text().replace("#", " ").split()))
+
+
 CHECKS = {
     "out/cone.csv": check_cone_default,
     "out/cone_me.csv": check_cone_model_exchange,
@@ -158,6 +173,7 @@ CHECKS = {
     "out/dog.csv": check_dog_default,
     "out/dog_friction.csv": check_dog_friction,
     "out/dog_backlash.csv": check_dog_backlash,
+    "out/dog_backlash_me.csv": check_dog_backlash_model_exchange,
 }
 
 
