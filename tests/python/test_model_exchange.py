@@ -24,8 +24,8 @@ the backlash contact is stiff (44721 rad/s with the defaults) and its impacts ca
 errors on: measured at this tolerance, the event times agree to 2e-9 s (the worst: 42 events of a
 contact bouncing across the play) and the states to 2.4e-8 of their scale (the worst: the speeds
 through the 30 bounces of D3); ME_EVENT_TIME_TOL = 1e-8 s and ME_RTOL_RESULT = 1e-7 leave margins
-of 5 and 4. Rows within ME_NEAR_EVENT = 1e-6 s of an event or an input jump may show either side
-of it and are left out.
+of 5 and 4. Rows within ME_NEAR_EVENT = 1e-6 s of an event may show either side of it and are left
+out (and, for an output that follows an input, of that input's jumps).
 """
 
 import math
@@ -41,7 +41,7 @@ from conftest import cone_lock, fmu_defaults
 from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F4_PARAMS, F4_STOP, F5_INPUTS,
                                   F5_PARAMS, F6_VISC_PARAMS, F6_VISC_ROWS, VISC_PARAMS, f1_exact,
                                   f5_exact, held_inputs)
-from test_cone_configurations import LINKAGE_PARAMS, linkage_push
+from test_cone_configurations import F3_INPUTS, F3_PARAMS, LINKAGE_PARAMS, linkage_push
 from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, PORT_PARAMS, PS_STOP,
                                  PUSH, PUSH_TL, SLIP_CASES, SLIP_DPHI0, SLIP_TORQUES, SLIP_X,
                                  BALANCE_RUNS, HEAT_PARAMS, HEAT_ROWS, STEP_RUNS, THERMAL_INPUTS,
@@ -386,6 +386,11 @@ DOG_CASES = {
     "two-mode physical signal -": (dict(TM_SIGNAL, linkage_travel_direction=2), ps_rows(-1.0),
                                    PS_STOP, 1e-3),
     "default run": ({}, [(0.0, dict(S=1.0, x_S=0.013))], 0.1, 1e-3),
+    **{f"friction slip {case} then lock": (
+        dict(FCA_PARAMS, w_R_start=SLIP_CASES[case][0], w_H_start=SLIP_CASES[case][1],
+             delta_phi_start=SLIP_DPHI0), [(0.0, dict(SLIP_TORQUES, x_S=SLIP_X))], 0.5, 1e-3)
+       for case in sorted(SLIP_CASES)},
+    "port push engages and locks": (PORT_PARAMS, [(0.0, dict(F_S=PUSH))], 0.12, 1e-4),
     "thermal unlock": (THERMAL_PARAMS, [(0.0, THERMAL_INPUTS)], THERMAL_STOP, 1e-3),
     "thermal table extrapolated linearly": (dict(THERMAL_PARAMS, extrapolation_method=1),
                                             [(0.0, THERMAL_INPUTS)], 1.5, 1e-3),
@@ -460,7 +465,7 @@ def assert_model_exchange_matches(runner, params, table, stop, h, quantities,
     # may only pass through a regime for 1e-16 s where Co-Simulation's location tolerance
     # (1e-13 s) steps over it, or let the slip enter the w_tol band at an instant of its own
     # where Co-Simulation decides the band with the lock that follows (measured: 0.2-1.6 us
-    # before it).
+    # before it; at most 5 us asserted).
     unmatched = list(me_events)
     for t_cs, _, new in cs_events:
         near = [e for e in unmatched if e[2] == new and abs(e[0] - t_cs) <= ME_EVENT_TIME_TOL]
@@ -468,16 +473,19 @@ def assert_model_exchange_matches(runner, params, table, stop, h, quantities,
         unmatched.remove(near[0])
     for t_me, old, new in unmatched:
         at_a_cs_event = min(abs(t_me - e[0]) for e in cs_events) <= ME_EVENT_TIME_TOL
-        assert at_a_cs_event or new == "|w| within w_tol", (t_me, old, new, cs_events)
+        band_before_a_lock = new == "|w| within w_tol" and any(
+            0 <= e[0] - t_me <= 5e-6 for e in cs_events)
+        assert at_a_cs_event or band_before_a_lock, (t_me, old, new, cs_events)
     assert np.array_equal(cs["time"], me["time"])
-    # The states and modes at the rows away from the events; what follows the inputs (X where
-    # x_S prescribes it) also away from the input jumps, where a row of Co-Simulation shows the
-    # value before the jump and Model Exchange the one after it.
+    # The states and modes at the rows away from the events; what follows an input (X where
+    # x_S prescribes it) also away from that input's jumps, where a row of Co-Simulation shows
+    # the value before the jump and Model Exchange the one after it.
     apart = apart_from(cs["time"], [e[0] for e in cs_events], ME_NEAR_EVENT)
     assert np.count_nonzero(apart) >= len(apart) // 2, "most rows are compared"
-    t, names = table["time"], table.dtype.names[1:]
+    t = table["time"]
+    followed = [n for n in ("x_S",) if n in table.dtype.names]
     jumps = [t[i] for i in range(len(t) - 1)
-             if t[i] == t[i + 1] and any(table[n][i] != table[n][i + 1] for n in names)]
+             if t[i] == t[i + 1] and any(table[n][i] != table[n][i + 1] for n in followed)]
     apart_inputs = apart & apart_from(cs["time"], jumps, ME_NEAR_EVENT)
     assert np.array_equal(cs["mode"][apart], me["mode"][apart])
     for quantity, scale in quantities.items():
@@ -514,7 +522,8 @@ def test_dog_backlash_impact_with_euler_converges_to_the_closed_form(dog_fmu_pat
     assert 3.6 < dw1 / dw2 < 4.4 and 3.6 < dt1 / dt2 < 4.4, errors
 
 
-# Outputs that may follow an input at once (the linkage position where x_S prescribes it).
+# Outputs that may follow an input at once: the linkage position where x_S prescribes it (left
+# out at the jumps of x_S).
 INPUT_FOLLOWERS = ("X",)
 
 # The quantities compared, with their scales (None: the largest magnitude in the run, at least
@@ -560,12 +569,15 @@ def test_a_table_left_with_extrapolation_error_fails_where_co_simulation_fails(d
         with pytest.raises(Exception):
             dog.simulate(params, table, 1e-3, 1.5, log=log, fmi_type=fmi_type, **options)
         errors = [text for status, category, text in log if category == "logStatusError"]
-        found = [re.search(r"at t = ([-+0-9.eE]+): T \(([-+0-9.eE]+)\) is outside the range "
-                           r"\[300, 400\] of temperature_vector \(extrapolation_method = Error\)", e)
-                 for e in errors]
+        found = [re.search(r"^(fmi2\w+): .*at t = ([-+0-9.eE]+): T \(([-+0-9.eE]+)\) is outside "
+                           r"the range \[300, 400\] of temperature_vector "
+                           r"\(extrapolation_method = Error\)", e) for e in errors]
         (m,) = [m for m in found if m]
-        times[fmi_type] = float(m.group(1))
-    assert abs(times["ModelExchange"] - times["CoSimulation"]) <= ME_EVENT_TIME_TOL, times
+        times[fmi_type] = (m.group(1), float(m.group(2)), float(m.group(3)))
+    (f_cs, t_cs, temp_cs), (f_me, t_me, temp_me) = times["CoSimulation"], times["ModelExchange"]
+    assert f_cs == "fmi2DoStep" and f_me.startswith("fmi2"), times
+    assert abs(t_me - t_cs) <= ME_EVENT_TIME_TOL, times
+    assert abs(temp_me - 400.0) <= 1e-6 and abs(temp_cs - 400.0) <= 1e-6, times
 
 
 def test_a_locked_start_with_different_speeds_is_refused_as_in_co_simulation(dog):
@@ -608,16 +620,19 @@ def test_every_scenario_in_model_exchange_matches_co_simulation(cone, dog, name)
                                   SCENARIO_RTOL.get(name))
 
 
-# fmpy's Euler solver on every case and scenario above but the backlash model's (its tooth
+# fmpy's Euler solver on every case and scenario of both FMUs but the backlash model's (its tooth
 # contact rings at 44721 rad/s: explicit Euler is unstable above h = 2 beta / omega^2 = 1e-5 s
 # and needs 1e-7 s for 1 %, test_dog_backlash_impact_with_euler_converges_to_the_closed_form),
 # at steps h_e of a quarter and a sixteenth of the output interval, against Co-Simulation at
 # the rows common to both, away from Co-Simulation's events by two of the longer steps (Euler
-# finds an event at the first step end past it). Euler is of first order, its error of the
-# form h_e times a rate: an event found up to a step late, left sums of the rates. At both
-# steps each state stays within 4 h_e times its largest rate in the run (measured: at most
-# 1.5; four times shorter steps took 1/1.8 to 1/7 of the error where it is not dominated by
-# where an event falls within a step; exact motions stay at round-off, 1e-10 of the scale).
+# finds an event at the first step end past it). Euler's global error on a state is about
+# h_e / 2 times the total variation of its rate over the run (its left sums are off by half a
+# step of each change of the rate, and an event found up to a step late shifts the state by a
+# step of the rate's change there), and a merge found up to a step late changes the loss it
+# takes by a part of it. At both steps each state stays within 4 h_e times that variation plus
+# half its largest jump at an event (measured: at most 1.44 h_e times the variation, and 0.14
+# of the jump where the loss comes from merges alone; exact motions stay at round-off, 1e-10
+# of the scale).
 EULER_STATES = {"Dog": ("w_R", "w_H", "phi_R", "phi_H", "E_loss", "T"),
                 "Cone": ("w_B", "w_F", "phi_B", "phi_F", "E_loss", "T")}
 
@@ -637,11 +652,21 @@ def assert_euler_converges(runner, fmu, params, table, stop, h):
         apart = apart_from(cs["time"], events, 2 * h / 4)
         assert np.count_nonzero(apart) >= 10
         errors[h_e] = {q: np.max(np.abs(me[q][rows] - cs[q])[apart]) for q in EULER_STATES[fmu]}
+    t = cs["time"]
+    near = ~apart_from(t, events, 2 * h / 4)
+    smooth = ~(near[:-1] | near[1:])
+    for e in events:
+        smooth &= ~((t[:-1] <= e) & (e <= t[1:]))
     for q in EULER_STATES[fmu]:
         scale = max(1.0, np.max(np.abs(cs[q])))
-        rate = np.max(np.abs(np.diff(cs[q]) / np.diff(cs["time"])))
+        # The total variation of the state's rate between events and across them, and the
+        # largest jump it makes at an event (a merge's loss).
+        tv = np.sum(np.abs(np.diff((np.diff(cs[q]) / np.diff(t))[smooth])))
+        dq = np.abs(np.diff(cs[q]))
+        jump = max([np.max(dq[(t[:-1] <= e) & (e <= t[1:])]) for e in events], default=0.0)
         for h_e, error in errors.items():
-            assert error[q] <= 4 * h_e * rate + 1e-10 * scale, (q, h_e, error[q], rate)
+            bound = 4 * h_e * tv + 0.5 * jump + 1e-10 * scale
+            assert error[q] <= bound, (q, h_e, error[q], tv, jump)
 
 
 @pytest.mark.parametrize("name", [n for n in DOG_CASES if "backlash" not in n])
@@ -650,14 +675,16 @@ def test_dog_cases_with_euler_converge_to_co_simulation(dog, name):
     assert_euler_converges(dog, "Dog", params, dog_table(dog, rows, h, stop), stop, h)
 
 
-# The Cone's acceptance cases that the closed-form tests above leave out (test_cone_acceptance.py):
-# the unlock by a torque ramp, viscous drag, and the run of slips, locks and unlocks under torque
-# steps, ramps and a normal force taken away and reapplied; the inputs held over 1 ms steps.
+# The Cone's acceptance cases that the closed-form tests above leave out (test_cone_acceptance.py,
+# test_cone_configurations.py): the unlock by a torque ramp, viscous drag, the unlock by heating
+# inside a step, and the run of slips, locks and unlocks under torque steps, ramps and a normal
+# force taken away and reapplied; the inputs held over 1 ms steps.
 CONE_CASES = {
     "F4 unlock by an input ramp": (F4_PARAMS, [(0.0, dict(tau_B=0.0, N=120.0)),
                                                (F4_STOP, dict(tau_B=100.0 * F4_STOP, N=120.0))],
                                    F4_STOP),
     "viscous drag": (VISC_PARAMS, [(0.0, F1_INPUTS)], 1.0),
+    "F3 unlock by heating inside a step": (F3_PARAMS, [(0.0, F3_INPUTS)], 1.0),
     "F6 slips, locks and unlocks": (F6_VISC_PARAMS, F6_VISC_ROWS, 1.2),
 }
 
@@ -667,6 +694,18 @@ def test_cone_model_exchange_matches_co_simulation(cone, name):
     params, rows, stop = CONE_CASES[name]
     table = held_table(cone, cone.input_table(*rows), 1e-3, stop)
     assert_model_exchange_matches(cone, params, table, stop, 1e-3, CONE_QUANTITIES)
+
+
+@pytest.mark.parametrize("name", BALANCE_RUNS)
+def test_dog_balance_runs_with_euler_converge_to_co_simulation(dog, name):
+    params, rows, stop, _ = BALANCE_RUNS[name]
+    table = held_table(dog, dog.input_table(*rows), 1e-3, stop)
+    assert_euler_converges(dog, "Dog", params, table, stop, 1e-3)
+
+
+@pytest.mark.parametrize("name", RUNS)
+def test_cone_friction_models_with_euler_converge_to_co_simulation(cone, name):
+    assert_euler_converges(cone, "Cone", RUNS[name], cone.input_table((0.0, INPUTS)), 1.0, 1e-3)
 
 
 @pytest.mark.parametrize("name", CONE_CASES)
