@@ -10,6 +10,7 @@ use std::ffi::CString;
 use std::ptr;
 
 use clutch_fmu::fmi::api::*;
+use clutch_fmu::model_description::derivative;
 use clutch_fmu::models::{self, Registered};
 use fmi_sys::fmi2::*;
 
@@ -23,11 +24,7 @@ fn dog() -> &'static dyn Registered {
     models::find("Dog").expect("the Dog is registered")
 }
 
-/// The value reference of the Cone's variable `name`.
-fn vr(name: &str) -> u32 {
-    vr_of(cone(), name)
-}
-
+/// The value reference of `model`'s variable `name`.
 fn vr_of(model: &dyn Registered, name: &str) -> u32 {
     model
         .variables()
@@ -90,21 +87,31 @@ unsafe fn continuous(
     }
 }
 
+/// The names of `model`'s continuous states and of their derivatives, in the state vector's
+/// order.
+fn state_names(model: &dyn Registered) -> (Vec<&'static str>, Vec<String>) {
+    let e = model.exchange().expect("the model offers Model Exchange");
+    let ders = e.states.iter().map(|s| derivative(s)).collect();
+    (e.states.to_vec(), ders)
+}
+
 #[test]
 fn the_state_and_derivative_lists_name_each_state_and_its_der_variable() {
-    let e = cone().exchange().expect("the Cone offers Model Exchange");
-    for (state, der) in e.states {
-        assert_eq!(*der, format!("der({state})"));
-        vr(state);
-        vr(der);
+    for model in [cone(), dog()] {
+        let e = model.exchange().expect("both offer Model Exchange");
+        for state in e.states {
+            let der = derivative(state);
+            assert_eq!(der, format!("der({state})"));
+            vr_of(model, state);
+            vr_of(model, &der);
+        }
     }
 }
 
 #[test]
 fn states_and_derivatives_read_as_their_variables_read() {
-    let e = cone().exchange().expect("the Cone offers Model Exchange");
-    let states: Vec<&str> = e.states.iter().map(|(s, _)| *s).collect();
-    let ders: Vec<&str> = e.states.iter().map(|(_, d)| *d).collect();
+    let (states, ders) = state_names(cone());
+    let ders: Vec<&str> = ders.iter().map(String::as_str).collect();
     let n = states.len();
     let cb = common::callbacks(false);
     // PhysicalSignal (X stays 0) and ConservingPort pushed by F_S = 100 N.
@@ -164,9 +171,8 @@ fn the_dog_backlash_models_states_and_derivatives_read_as_their_variables_read()
     // The backlash model's own Model Exchange form, with the conserving port pushed by F_S =
     // 100 N, the teeth latched (an engaged start) and pressed beyond the positive flank: the
     // contact torque, its damping, the tooth friction on the linkage all act.
-    let e = dog().exchange().expect("the Dog offers Model Exchange");
-    let states: Vec<&str> = e.states.iter().map(|(s, _)| *s).collect();
-    let ders: Vec<&str> = e.states.iter().map(|(_, d)| *d).collect();
+    let (states, ders) = state_names(dog());
+    let ders: Vec<&str> = ders.iter().map(String::as_str).collect();
     let n = states.len();
     let cb = common::callbacks(false);
     // SAFETY: valid strings and callbacks (living across the instance), arrays of the

@@ -33,14 +33,28 @@ pub struct ModelInfo<V: 'static> {
 /// What a model offering Model Exchange (FMI 2.0 chapter 3) states beyond its variables.
 #[derive(Clone, Copy, Debug)]
 pub struct ExchangeInfo {
-    /// The continuous states in the order of the state vector, each as the names of its
-    /// variable and of its derivative's variable.
-    pub states: &'static [(&'static str, &'static str)],
+    /// The continuous states in the order of the state vector, by the names of their
+    /// variables; each one's derivative is the variable named `der(<state>)` ([`derivative`]).
+    pub states: &'static [&'static str],
     /// `numberOfEventIndicators`: as many as the model's discrete state can use at once.
     pub event_indicators: usize,
     /// The inputs and states each output and each derivative depends on directly (FMI 2.0
     /// section 2.2.8), by name: the `dependencies` of `<Outputs>` and `<Derivatives>`.
-    pub dependencies: &'static [(&'static str, &'static [&'static str])],
+    pub dependencies: &'static [(&'static str, Knowns)],
+}
+
+/// What an unknown depends on ([`ExchangeInfo::dependencies`]).
+#[derive(Clone, Copy, Debug)]
+pub enum Knowns {
+    /// These inputs and states, by name.
+    These(&'static [&'static str]),
+    /// Every input and every state (a superset, as the standard allows).
+    Every,
+}
+
+/// The name of the derivative's variable of the state `state`.
+pub fn derivative(state: &str) -> String {
+    format!("der({state})")
 }
 
 /// `<DefaultExperiment>`: what `fmpy simulate` runs with nothing set.
@@ -108,6 +122,12 @@ fn document<V: Default + 'static>(
         .filter(|(_, v)| v.meta.causality == Causality::Output)
         .map(|(i, _)| i + 1)
         .collect();
+    let inputs: Vec<usize> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.meta.causality == Causality::Input)
+        .map(|(i, _)| i + 1)
+        .collect();
     let index = |name: &str| {
         variables
             .iter()
@@ -121,7 +141,7 @@ fn document<V: Default + 'static>(
         exchange.map_or(Default::default(), |e| {
             e.states
                 .iter()
-                .map(|(state, der)| (index(state), index(der)))
+                .map(|state| (index(state), index(&derivative(state))))
                 .unzip()
         });
     // A derivative's variable names its state (`derivative` attribute).
@@ -141,7 +161,10 @@ fn document<V: Default + 'static>(
                 .iter()
                 .find(|(unknown, _)| unknown == name)
                 .unwrap_or_else(|| panic!("{}: no dependencies of {name}", info.identifier));
-            let mut known: Vec<usize> = knowns.iter().map(|k| index(k)).collect();
+            let mut known: Vec<usize> = match knowns {
+                Knowns::These(names) => names.iter().map(|k| index(k)).collect(),
+                Knowns::Every => inputs.iter().chain(&states).copied().collect(),
+            };
             known.sort_unstable();
             Some(
                 known

@@ -14,7 +14,9 @@ use crate::instance::{Experiment, Model};
 use crate::integrator::{
     self, Dopri5, Exact, Hybrid, Indicators, MAX_INDICATORS, Rhs, Simulation, Transition,
 };
-use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
+use crate::model_description::{
+    DefaultExperiment, Description, ExchangeInfo, Knowns::These, ModelInfo,
+};
 use crate::model_variables;
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Linkage, Side, Stop, Trajectory};
@@ -187,40 +189,35 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
     exchange: Some(ExchangeInfo {
         // The state vector's order (PHI_B .. TEMP), then the linkage position
         // (`running::System::linkage_state`).
-        states: &[
-            ("phi_B", "der(phi_B)"),
-            ("phi_F", "der(phi_F)"),
-            ("w_B", "der(w_B)"),
-            ("w_F", "der(w_F)"),
-            ("E_loss", "der(E_loss)"),
-            ("T", "der(T)"),
-            ("X", "der(X)"),
-        ],
+        states: &["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T", "X"],
         event_indicators: MAX_INDICATORS,
         dependencies: &[
-            ("w_B", &["w_B"]),
-            ("w_F", &["w_F"]),
-            ("phi_B", &["phi_B"]),
-            ("phi_F", &["phi_F"]),
-            ("w", &["w_B", "w_F"]),
-            ("tau", TORQUE_KNOWNS),
-            ("tau_K", FORCE_KNOWNS),
-            ("tau_S", FORCE_KNOWNS),
-            ("F_N", &["N", "F_S", "X"]),
-            ("mode", TORQUE_KNOWNS),
-            ("locked", TORQUE_KNOWNS),
-            ("engaged", FORCE_KNOWNS),
-            ("P_loss", FORCE_KNOWNS),
-            ("E_loss", &["E_loss"]),
-            ("T", &["T"]),
-            ("X", &["X"]),
-            ("der(phi_B)", &["w_B"]),
-            ("der(phi_F)", &["w_F"]),
-            ("der(w_B)", TORQUE_KNOWNS),
-            ("der(w_F)", TORQUE_KNOWNS),
-            ("der(E_loss)", FORCE_KNOWNS),
-            ("der(T)", &["Q_H", "N", "w_B", "w_F", "T", "F_S", "X"]),
-            ("der(X)", &["F_S", "X"]),
+            ("w_B", These(&["w_B"])),
+            ("w_F", These(&["w_F"])),
+            ("phi_B", These(&["phi_B"])),
+            ("phi_F", These(&["phi_F"])),
+            ("w", These(&["w_B", "w_F"])),
+            ("tau", These(TORQUE_KNOWNS)),
+            ("tau_K", These(FORCE_KNOWNS)),
+            ("tau_S", These(FORCE_KNOWNS)),
+            ("F_N", These(&["N", "F_S", "X"])),
+            ("mode", These(TORQUE_KNOWNS)),
+            ("locked", These(TORQUE_KNOWNS)),
+            ("engaged", These(FORCE_KNOWNS)),
+            ("P_loss", These(FORCE_KNOWNS)),
+            ("E_loss", These(&["E_loss"])),
+            ("T", These(&["T"])),
+            ("X", These(&["X"])),
+            ("der(phi_B)", These(&["w_B"])),
+            ("der(phi_F)", These(&["w_F"])),
+            ("der(w_B)", These(TORQUE_KNOWNS)),
+            ("der(w_F)", These(TORQUE_KNOWNS)),
+            ("der(E_loss)", These(FORCE_KNOWNS)),
+            (
+                "der(T)",
+                These(&["Q_H", "N", "w_B", "w_F", "T", "F_S", "X"]),
+            ),
+            ("der(X)", These(&["F_S", "X"])),
         ],
     }),
 };

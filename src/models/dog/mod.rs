@@ -17,7 +17,9 @@ pub mod two_mode;
 use crate::instance::{Experiment, Interface, Model};
 use crate::integrator::MAX_INDICATORS;
 use crate::integrator::{Dopri5, Simulation};
-use crate::model_description::{DefaultExperiment, Description, ExchangeInfo, ModelInfo};
+use crate::model_description::{
+    DefaultExperiment, Description, ExchangeInfo, Knowns::Every, Knowns::These, ModelInfo,
+};
 use crate::model_variables;
 use crate::physics::shafts::Shafts;
 use crate::variables::units::*;
@@ -275,41 +277,34 @@ static INFO: ModelInfo<DogVariables> = ModelInfo {
                   external torques in, speeds and angles out",
     fields: DogVariables::FIELDS,
     exchange: Some(ExchangeInfo {
-        // The state vector of the three models integrated by Dormand-Prince (PHI_R .. TEMP),
-        // then the linkage position (`running::System::linkage_state`).
-        states: &[
-            ("phi_R", "der(phi_R)"),
-            ("phi_H", "der(phi_H)"),
-            ("w_R", "der(w_R)"),
-            ("w_H", "der(w_H)"),
-            ("E_loss", "der(E_loss)"),
-            ("T", "der(T)"),
-            ("x_linkage", "der(x_linkage)"),
-        ],
+        // The state vector the four models share in Model Exchange ([`state`]), then the
+        // linkage position (`running::System::linkage_state`). The torque, the modes and the
+        // rates depend, across the four models, on every input and state (`Every`).
+        states: &["phi_R", "phi_H", "w_R", "w_H", "E_loss", "T", "x_linkage"],
         event_indicators: MAX_INDICATORS,
         dependencies: &[
-            ("w_R", &["w_R"]),
-            ("w_H", &["w_H"]),
-            ("phi_R", &["phi_R"]),
-            ("phi_H", &["phi_H"]),
-            ("w", &["w_R", "w_H"]),
-            ("dphi", &["phi_R", "phi_H"]),
-            ("tau", ALL_KNOWNS),
-            ("X", ALL_KNOWNS),
-            ("engaged", ALL_KNOWNS),
-            ("locked", ALL_KNOWNS),
-            ("mode", ALL_KNOWNS),
-            ("F_linkage", ALL_KNOWNS),
-            ("P_loss", ALL_KNOWNS),
-            ("E_loss", &["E_loss"]),
-            ("T", &["T"]),
-            ("der(phi_R)", &["w_R"]),
-            ("der(phi_H)", &["w_H"]),
-            ("der(w_R)", ALL_KNOWNS),
-            ("der(w_H)", ALL_KNOWNS),
-            ("der(E_loss)", ALL_KNOWNS),
-            ("der(T)", ALL_KNOWNS),
-            ("der(x_linkage)", ALL_KNOWNS),
+            ("w_R", These(&["w_R"])),
+            ("w_H", These(&["w_H"])),
+            ("phi_R", These(&["phi_R"])),
+            ("phi_H", These(&["phi_H"])),
+            ("w", These(&["w_R", "w_H"])),
+            ("dphi", These(&["phi_R", "phi_H"])),
+            ("tau", Every),
+            ("X", Every),
+            ("engaged", Every),
+            ("locked", Every),
+            ("mode", Every),
+            ("F_linkage", Every),
+            ("P_loss", Every),
+            ("E_loss", These(&["E_loss"])),
+            ("T", These(&["T"])),
+            ("der(phi_R)", These(&["w_R"])),
+            ("der(phi_H)", These(&["w_H"])),
+            ("der(w_R)", Every),
+            ("der(w_H)", Every),
+            ("der(E_loss)", Every),
+            ("der(T)", Every),
+            ("der(x_linkage)", Every),
         ],
     }),
     default_experiment: DefaultExperiment {
@@ -319,24 +314,6 @@ static INFO: ModelInfo<DogVariables> = ModelInfo {
         tolerance: 1e-6,
     },
 };
-
-/// What the Dog's torque, modes and rates may depend on in Model Exchange, across its four
-/// models: every input and every state (a superset, as the standard allows).
-const ALL_KNOWNS: &[&str] = &[
-    "tau_R",
-    "tau_H",
-    "S",
-    "x_S",
-    "F_S",
-    "Q_T",
-    "phi_R",
-    "phi_H",
-    "w_R",
-    "w_H",
-    "E_loss",
-    "T",
-    "x_linkage",
-];
 
 static DESCRIPTION: std::sync::LazyLock<Description<DogVariables>> =
     std::sync::LazyLock::new(|| Description::new(&INFO));
