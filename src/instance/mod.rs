@@ -401,7 +401,10 @@ impl<M: Model> Instance<M> {
         }
         if access.role == Role::Output {
             let what = match table.field(vr).map(|f| f.meta.causality) {
-                Some(Causality::Local) => "a state derivative the model computes",
+                Some(Causality::Local) => {
+                    "a local variable the model computes (a state derivative or a state of \
+                     Model Exchange)"
+                }
                 _ => "an output",
             };
             return format!("{name} (value reference {vr}) is {what} and cannot be set");

@@ -641,7 +641,8 @@ impl System<NX> for Clutch {
         v.P_loss = if locked { 0.0 } else { (q.w * q.tau_max).abs() };
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-        let linkage = (self.linkage_state(t), self.linkage_rate(t, x));
+        // (The linkage state from the position the quantities found, not evaluated again.)
+        let linkage = (self.p.port.map_or(0.0, |_| q.x_e), self.linkage_rate(t, x));
         write_rates(&self.rates(x, Some(&q)), linkage, v);
     }
 

@@ -50,7 +50,7 @@ use crate::physics::shafts::Shafts;
 use crate::variables::Num;
 
 use super::port::{ConservingPort, teeth_name};
-use super::{DogVariables, Geometry, shafts, start_speeds};
+use super::{DogVariables, Geometry, shafts, start_speeds, state, write_rates};
 use crate::instance::Running;
 use crate::integrator::dopri5::Memory;
 use crate::models::running::{self, decode, encode};
@@ -501,21 +501,21 @@ impl DynamicBacklash {
         }
     }
 
-    /// The shafts' accelerations `(dw_R/dt, dw_H/dt)` under the external torques and the
-    /// contact torque `tau` on the hub.
-    fn accelerations_under(&self, tau: f64) -> (f64, f64) {
-        let s = &self.p.shafts;
-        (
-            (self.u.tau_r - tau) / s.j_base,
-            (self.u.tau_h + tau) / s.j_follower,
-        )
+    /// The state derivatives (the layout of [`state`]) with the shafts at speeds `w_r`,
+    /// `w_h`, under the external torques and the contact `c`: their accelerations, the
+    /// dissipated power, no heating.
+    fn rates(&self, c: &Contact, w_r: f64, w_h: f64) -> [f64; state::NX] {
+        let (a_r, a_h) = self
+            .p
+            .shafts
+            .accelerations(false, self.u.tau_r, self.u.tau_h, c.tau);
+        [w_r, w_h, a_r, a_h, c.p_loss, 0.0]
     }
 
     /// Writes what follows from the discrete state, the relative state `rel` and the linkage
     /// position `x_e` into `v` (after the shafts' speeds): the torque, the linkage's outputs,
-    /// the modes, the losses, and the state derivatives (the shafts under the external and
-    /// contact torques, the dissipated power, the linkage's speed where it moves by its own
-    /// dynamics).
+    /// the modes, the losses, and the state derivatives ([`DynamicBacklash::rates`], the
+    /// linkage's speed where it moves by its own dynamics).
     fn write_teeth(&self, rel: Relative, x_e: f64, v: &mut DogVariables) {
         let c = self.contact(rel, x_e);
         v.tau = c.tau;
@@ -535,16 +535,11 @@ impl DynamicBacklash {
         // The shafts turn together (up to the contact deflection) while the teeth push.
         v.locked = v.mode == 3;
         (v.F_linkage, v.P_loss) = (c.f_linkage, c.p_loss);
-        v.T = v.temperature_start;
-        v.der_phi_R = v.w_R;
-        v.der_phi_H = v.w_H;
-        (v.der_w_R, v.der_w_H) = self.accelerations_under(c.tau);
-        v.der_E_loss = c.p_loss;
-        v.der_T = 0.0;
-        (v.x_linkage, v.der_x_linkage) = match self.p.port {
+        let linkage = match self.p.port {
             Some(_) => (x_e, c.v_e),
             None => (0.0, 0.0),
         };
+        write_rates(&self.rates(&c, v.w_R, v.w_H), linkage, v);
     }
 
     /// Whether the linkage overlaps the teeth by `z`: with the conserving port not while it
@@ -801,6 +796,12 @@ impl DynamicBacklash {
         let mut ind = Indicators::NONE;
         let g = &self.p.geometry;
         let over = latched::unlatch_indicator(g, x_e);
+        let region = |ind: &mut Indicators| {
+            ind.extend(|out| {
+                out[..2].copy_from_slice(&self.p.region_indicators(self.region, rel.theta));
+                2
+            })
+        };
         let Some(port) = &self.p.port else {
             // With the physical signal the overlap is reached exactly while the teeth are
             // blocked (they engage where it is reached in a gap): the region, and the overlap
@@ -808,10 +809,7 @@ impl DynamicBacklash {
             // Co-Simulation step, where x_S is held; the importer's x_S moves in Model
             // Exchange).
             if self.mode == Mode::Blocked {
-                ind.extend(|out| {
-                    out[..2].copy_from_slice(&self.p.region_indicators(self.region, rel.theta));
-                    2
-                });
+                region(&mut ind);
                 ind.push(over);
             } else {
                 ind.push(-over);
@@ -820,10 +818,7 @@ impl DynamicBacklash {
         };
         let link = &self.link;
         if !link.before_teeth {
-            ind.extend(|out| {
-                out[..2].copy_from_slice(&self.p.region_indicators(self.region, rel.theta));
-                2
-            });
+            region(&mut ind);
         }
         let f = self.f_e();
         ind.extend(|out| {
@@ -937,6 +932,7 @@ impl Running<DogVariables> for DynamicBacklash {
         v.w = s.rel.w;
         v.dphi = dphi;
         v.E_loss = s.e_loss;
+        v.T = v.temperature_start;
         self.write_teeth(s.rel, self.x_e(), v);
     }
 

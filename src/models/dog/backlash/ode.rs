@@ -77,11 +77,7 @@ impl Ode {
 impl Rhs<NX> for Ode {
     fn derivatives(&self, _t: f64, x: &[f64; NX], dx: &mut [f64; NX]) {
         let c = self.m.contact(self.relative(x), self.m.x_e());
-        dx[PHI_R] = x[W_R];
-        dx[PHI_H] = x[W_H];
-        (dx[W_R], dx[W_H]) = self.m.accelerations_under(c.tau);
-        dx[E_LOSS] = c.p_loss;
-        dx[TEMP] = 0.0;
+        *dx = self.m.rates(&c, x[W_R], x[W_H]);
     }
 }
 
@@ -133,8 +129,8 @@ impl System<NX> for Ode {
     fn write_outputs(&self, _t: f64, x: &[f64; NX], v: &mut DogVariables) {
         write_shafts(x, v);
         v.E_loss = x[E_LOSS];
-        self.m.write_teeth(self.relative(x), self.m.x_e(), v);
         v.T = x[TEMP];
+        self.m.write_teeth(self.relative(x), self.m.x_e(), v);
     }
 
     fn discrete(&self) -> Teeth {
