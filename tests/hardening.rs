@@ -59,8 +59,8 @@ struct ModelInfo {
     int_parameter: u32,
     /// The first fixed Boolean parameter.
     bool_parameter: u32,
-    /// Continuous states and event indicators, for a model that offers Model Exchange.
-    exchange: Option<(usize, usize)>,
+    /// Its Model Exchange form's continuous states and event indicators.
+    exchange: (usize, usize),
 }
 
 impl ModelInfo {
@@ -100,9 +100,10 @@ impl ModelInfo {
             }),
             int_parameter: first("fixed Integer parameter", &|s| fixed(s, BaseType::Integer)),
             bool_parameter: first("fixed Boolean parameter", &|s| fixed(s, BaseType::Boolean)),
-            exchange: model
-                .exchange()
-                .map(|e| (e.states.len(), e.event_indicators)),
+            exchange: (
+                model.exchange().states.len(),
+                model.exchange().event_indicators,
+            ),
             scalars,
         }
     }
@@ -851,7 +852,7 @@ unsafe fn invoke(
     let lib = lib();
     let (input, output) = (m.input, m.output);
     let before_init = st.before_init();
-    let (nx, nz) = m.exchange.unwrap_or((0, 0));
+    let (nx, nz) = m.exchange;
     let mut x = [0.0; 16];
     // SAFETY: the caller's contract; every buffer holds the length passed.
     let status = unsafe {
@@ -1122,7 +1123,7 @@ fn me_expectation(f: Fun, st: St) -> (fmi2Status, String) {
 fn every_function_in_every_state_of_a_model_exchange_instance() {
     let mut calls = 0;
     let mut by_outcome: HashMap<&str, usize> = HashMap::new();
-    for m in models().into_iter().filter(|m| m.exchange.is_some()) {
+    for m in models() {
         let donor = Donor::new_me(&m, &format!("hard-me-matrix-{}-donor", m.label));
         for st in REACHABLE_ME {
             for f in FUNS {
@@ -1155,9 +1156,7 @@ fn every_function_in_every_state_of_a_model_exchange_instance() {
         "every_function_in_every_state_of_a_model_exchange_instance: {calls} calls: \
          {by_outcome:?}"
     );
-    let models = MODELS.iter().filter(|m| m.exchange().is_some()).count();
-    assert_eq!(models, MODELS.len(), "every model offers Model Exchange");
-    assert_eq!(calls, models * FUNS.len() * REACHABLE_ME.len());
+    assert_eq!(calls, MODELS.len() * FUNS.len() * REACHABLE_ME.len());
     assert!(by_outcome["OK"] > 100, "{by_outcome:?}");
 }
 

@@ -90,7 +90,7 @@ unsafe fn continuous(
 /// The names of `model`'s continuous states and of their derivatives, in the state vector's
 /// order.
 fn state_names(model: &dyn Registered) -> (Vec<&'static str>, Vec<String>) {
-    let e = model.exchange().expect("the model offers Model Exchange");
+    let e = model.exchange();
     let ders = e.states.iter().map(|s| derivative(s)).collect();
     (e.states.to_vec(), ders)
 }
@@ -98,7 +98,7 @@ fn state_names(model: &dyn Registered) -> (Vec<&'static str>, Vec<String>) {
 #[test]
 fn the_state_and_derivative_lists_name_each_state_and_its_der_variable() {
     for model in [cone(), dog()] {
-        let e = model.exchange().expect("both offer Model Exchange");
+        let e = model.exchange();
         for state in e.states {
             let der = derivative(state);
             assert_eq!(der, format!("der({state})"));

@@ -504,6 +504,7 @@ impl<M: Model> Instance<M> {
     fn refresh_outputs(&mut self, function: Function) -> Outcome {
         self.exchange_now(function)?;
         if let Some(model) = &self.model {
+            // (There is one: `exchange_now` refuses without.)
             model.write_outputs(&mut self.vars);
         }
         Ok(Status::Ok)
@@ -985,7 +986,7 @@ impl<M: Model> Component for Instance<M> {
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         let f = Function::SetContinuousStates;
-        let n = M::description().info.exchange.map_or(0, |e| e.states.len());
+        let n = M::description().info.exchange.states.len();
         self.count(f, "nx", x.len(), n, "continuous states")?;
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             let m = format!(
@@ -999,10 +1000,8 @@ impl<M: Model> Component for Instance<M> {
     }
 
     fn get_continuous(&mut self, function: Function, out: &mut [f64]) -> Outcome {
-        let (nx, nz) = M::description()
-            .info
-            .exchange
-            .map_or((0, 0), |e| (e.states.len(), e.event_indicators));
+        let e = &M::description().info.exchange;
+        let (nx, nz) = (e.states.len(), e.event_indicators);
         match function {
             Function::GetEventIndicators => {
                 self.count(function, "ni", out.len(), nz, "event indicators")?

@@ -26,8 +26,8 @@ pub struct ModelInfo<V: 'static> {
     pub description: &'static str,
     pub fields: &'static [Field<V>],
     pub default_experiment: DefaultExperiment,
-    /// What Model Exchange needs, for a model that offers it beside Co-Simulation.
-    pub exchange: Option<ExchangeInfo>,
+    /// What Model Exchange needs (every model offers it beside Co-Simulation).
+    pub exchange: ExchangeInfo,
 }
 
 /// What a model offering Model Exchange (FMI 2.0 chapter 3) states beyond its variables.
@@ -135,45 +135,39 @@ fn document<V: Default + 'static>(
             .map(|i| i + 1)
             .unwrap_or_else(|| panic!("{}: no variable {name}", info.identifier))
     };
-    let exchange = info.exchange.as_ref();
+    let exchange = &info.exchange;
     // The states and their derivatives, by index, in the state vector's order.
-    let (states, derivatives): (Vec<usize>, Vec<usize>) =
-        exchange.map_or(Default::default(), |e| {
-            e.states
-                .iter()
-                .map(|state| (index(state), index(&derivative(state))))
-                .unzip()
-        });
+    let (states, derivatives): (Vec<usize>, Vec<usize>) = exchange
+        .states
+        .iter()
+        .map(|state| (index(state), index(&derivative(state))))
+        .unzip();
     // A derivative's variable names its state (`derivative` attribute).
     let state_of = |i: usize| derivatives.iter().position(|&d| d == i).map(|k| states[k]);
-    // Co-Simulation only: an output is the value at the communication point, computed by the
-    // last step, so setting an input changes none of them before the next fmi2DoStep (no
-    // output depends directly on an input: empty lists). With Model Exchange an output is a
-    // function of the inputs and states at the time set (the torque of a locked clutch is
-    // the required torque, from the external torques): the lists the model gives, which
-    // hold for Co-Simulation too (there they name more than an output depends on).
-    let dependencies = |i: usize| match exchange {
-        None => Some(String::new()),
-        Some(e) => {
-            let name = &variables[i - 1].name;
-            let (_, knowns) = e
-                .dependencies
+    // In Model Exchange an output is a function of the inputs and states at the time set
+    // (the torque of a locked clutch is the required torque, from the external torques): the
+    // lists the model gives. They hold for Co-Simulation too, where an output is the value at
+    // the communication point and depends on no input before the next fmi2DoStep (there they
+    // name more than an output depends on).
+    let dependencies = |i: usize| {
+        let name = &variables[i - 1].name;
+        let (_, knowns) = exchange
+            .dependencies
+            .iter()
+            .find(|(unknown, _)| unknown == name)
+            .unwrap_or_else(|| panic!("{}: no dependencies of {name}", info.identifier));
+        let mut known: Vec<usize> = match knowns {
+            Knowns::These(names) => names.iter().map(|k| index(k)).collect(),
+            Knowns::Every => inputs.iter().chain(&states).copied().collect(),
+        };
+        known.sort_unstable();
+        Some(
+            known
                 .iter()
-                .find(|(unknown, _)| unknown == name)
-                .unwrap_or_else(|| panic!("{}: no dependencies of {name}", info.identifier));
-            let mut known: Vec<usize> = match knowns {
-                Knowns::These(names) => names.iter().map(|k| index(k)).collect(),
-                Knowns::Every => inputs.iter().chain(&states).copied().collect(),
-            };
-            known.sort_unstable();
-            Some(
-                known
-                    .iter()
-                    .map(usize::to_string)
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            )
-        }
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(" "),
+        )
     };
     // FMI 2.0 section 2.2.8: the outputs, the state derivatives and the states (those that are
     // no outputs, a Model Exchange state kept in a local variable, count too).
@@ -213,15 +207,14 @@ fn document<V: Default + 'static>(
         license: "MIT OR Apache-2.0",
         generation_tool: concat!("clutch-fmu ", env!("CARGO_PKG_VERSION")),
         variable_naming_convention: "structured",
-        number_of_event_indicators: exchange.map_or(0, |e| {
-            u32::try_from(e.event_indicators).expect("fewer than 2^32 indicators")
-        }),
-        model_exchange: exchange.map(|_| xml::ModelExchange {
+        number_of_event_indicators: u32::try_from(exchange.event_indicators)
+            .expect("fewer than 2^32 indicators"),
+        model_exchange: xml::ModelExchange {
             model_identifier: info.identifier,
             needs_execution_tool: false,
             completed_integrator_step_not_needed: true,
             capabilities,
-        }),
+        },
         co_simulation: xml::CoSimulation {
             model_identifier: info.identifier,
             needs_execution_tool: false,
@@ -262,7 +255,7 @@ fn document<V: Default + 'static>(
         },
         model_structure: xml::ModelStructure {
             outputs: unknowns(&outputs, &dependencies),
-            derivatives: exchange.map(|_| unknowns(&derivatives, &dependencies)),
+            derivatives: unknowns(&derivatives, &dependencies),
             // Every output (and derivative) is calculated during initialization from the
             // parameters and the inputs; absent dependencies state exactly that (depends on
             // all knowns).

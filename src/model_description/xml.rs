@@ -41,8 +41,8 @@ pub struct Document {
     pub variable_naming_convention: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
     pub number_of_event_indicators: u32,
-    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
-    pub model_exchange: Option<ModelExchange>,
+    #[serde(rename = "ModelExchange")]
+    pub model_exchange: ModelExchange,
     #[serde(rename = "CoSimulation")]
     pub co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions")]
@@ -335,8 +335,8 @@ pub enum TypeElement {
 pub struct ModelStructure {
     #[serde(rename = "Outputs")]
     pub outputs: Unknowns,
-    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
-    pub derivatives: Option<Unknowns>,
+    #[serde(rename = "Derivatives")]
+    pub derivatives: Unknowns,
     #[serde(rename = "InitialUnknowns")]
     pub initial_unknowns: Unknowns,
 }

@@ -186,7 +186,7 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
         step_size: 1e-3,
         tolerance: 1e-6,
     },
-    exchange: Some(ExchangeInfo {
+    exchange: ExchangeInfo {
         // The state vector's order (PHI_B .. TEMP), then the linkage position
         // (`running::System::linkage_state`).
         states: &["phi_B", "phi_F", "w_B", "w_F", "E_loss", "T", "X"],
@@ -219,7 +219,7 @@ static INFO: ModelInfo<ConeVariables> = ModelInfo {
             ),
             ("der(X)", These(&["F_S", "X"])),
         ],
-    }),
+    },
 };
 
 /// What the friction torque and the dissipation depend on in Model Exchange: the normal

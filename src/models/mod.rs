@@ -38,8 +38,8 @@ pub trait Registered: Sync {
     fn variables(&self) -> Vec<ScalarVariable<'static>>;
     /// The name of the scalar variable `vr` (`None` if there is none).
     fn variable_name(&self, vr: u32) -> Option<String>;
-    /// What its description states for Model Exchange, if it offers it beside Co-Simulation.
-    fn exchange(&self) -> Option<ExchangeInfo>;
+    /// What its description states for Model Exchange, which it offers beside Co-Simulation.
+    fn exchange(&self) -> ExchangeInfo;
     /// A new instance for `interface` (`fmi2Instantiate` after its checks).
     fn instantiate(&self, interface: Interface, log: Logger) -> Box<dyn Component>;
 
@@ -73,7 +73,7 @@ impl<M: Model> Registered for Entry<M> {
     fn variable_name(&self, vr: u32) -> Option<String> {
         M::description().table.name(vr)
     }
-    fn exchange(&self) -> Option<ExchangeInfo> {
+    fn exchange(&self) -> ExchangeInfo {
         M::description().info.exchange
     }
     fn instantiate(&self, interface: Interface, log: Logger) -> Box<dyn Component> {

@@ -319,14 +319,14 @@ pub fn extrapolation(value: i32) -> Result<Extrapolation, String> {
     )
 }
 
-/// A model's system whose inputs are held over each communication step, and whose shift
-/// linkage (if it has one) follows an exact trajectory that starts anew where they change.
 /// The speed at time `t` on a linkage trajectory started at time `path.0`.
 pub fn linkage_speed(path: &(f64, Trajectory), t: f64) -> f64 {
     let (t0, trajectory) = path;
     trajectory.speed(t - t0)
 }
 
+/// A model's system whose inputs are held over each communication step, and whose shift
+/// linkage (if it has one) follows an exact trajectory that starts anew where they change.
 pub trait HeldInputs<const N: usize>: Hybrid<N> {
     type Inputs: PartialEq;
     /// The inputs the system holds.

@@ -1201,10 +1201,7 @@ impl<'a> Interpreter<'a> {
     /// update that fails (a table with extrapolation Error left), which end the loop.
     fn exchange_steps(&mut self, c: fmi2Component, slot: Option<usize>, n: usize, h: f64) {
         let which = self.which(slot).expect("a live instance");
-        let e = which
-            .model()
-            .exchange()
-            .expect("the model of a Model Exchange instance");
+        let e = which.model().exchange();
         let (nx, nz) = (e.states.len(), e.event_indicators);
         // SAFETY: a live instance.
         let s = unsafe { api::fmi2EnterEventMode(c) };

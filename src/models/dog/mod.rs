@@ -276,7 +276,7 @@ static INFO: ModelInfo<DogVariables> = ModelInfo {
     description: "Dog Clutch (Engee1DMechanical.Clutches.Dog) between two rigid shafts: \
                   external torques in, speeds and angles out",
     fields: DogVariables::FIELDS,
-    exchange: Some(ExchangeInfo {
+    exchange: ExchangeInfo {
         // The state vector the four models share in Model Exchange ([`state`]), then the
         // linkage position (`running::System::linkage_state`). The torque, the modes and the
         // rates depend, across the four models, on every input and state (`Every`).
@@ -306,7 +306,7 @@ static INFO: ModelInfo<DogVariables> = ModelInfo {
             ("der(T)", Every),
             ("der(x_linkage)", Every),
         ],
-    }),
+    },
     default_experiment: DefaultExperiment {
         start_time: 0.0,
         stop_time: 0.1,
