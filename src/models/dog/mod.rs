@@ -350,8 +350,8 @@ fn write_shafts(x: &[f64; state::NX], v: &mut DogVariables) {
     v.dphi = x[PHI_H] - x[PHI_R];
 }
 
-/// Writes the state derivatives `dx` of a model integrated by Dormand-Prince (the layout of
-/// [`state`]) and the linkage state and its rate (`linkage`) into `v`.
+/// Writes the state derivatives `dx` (the layout of [`state`]) and the linkage state and its
+/// rate (`linkage`) into `v`.
 fn write_rates(dx: &[f64; state::NX], linkage: (f64, f64), v: &mut DogVariables) {
     use state::*;
     v.der_phi_R = dx[PHI_R];
