@@ -374,9 +374,7 @@ fn cone_bytes() -> (Instance<Cone>, Vec<u8>) {
 
 /// Recomputes the checksum after an edit, so that the check behind it is reached.
 fn with_crc(mut bytes: Vec<u8>) -> Vec<u8> {
-    let n = bytes.len() - 4;
-    let crc = crc32fast::hash(&bytes[..n]);
-    bytes[n..].copy_from_slice(&crc.to_le_bytes());
+    forged::recompute_crc(&mut bytes);
     bytes
 }
 
@@ -445,7 +443,7 @@ fn damaged_serialized_states_are_rejected_with_a_message() {
     );
     // A valid checksum over a payload that does not decode.
     let mut garbled = bytes.clone();
-    let payload_start = 8 + 4 + 2 + Cone::description().guid.len() + 8;
+    let payload_start = forged::payload("Cone", &bytes).start;
     for b in &mut garbled[payload_start..payload_start + 16] {
         *b = 0xff;
     }
@@ -523,7 +521,7 @@ fn a_forged_state_with_a_valid_checksum_is_rejected_when_inconsistent() {
     let bytes = instance
         .serialize_state(Function::SerializeFmuState, &state)
         .unwrap();
-    let payload_start = 8 + 4 + 2 + Cone::description().guid.len() + 8;
+    let payload_start = forged::payload("Cone", &bytes).start;
     assert_eq!(
         bytes[payload_start], 0,
         "Instantiated comes first in the payload"
@@ -545,7 +543,7 @@ fn a_forged_state_in_a_life_cycle_state_of_the_other_interface_is_rejected() {
     // Co-Simulation instance restored into a Model Exchange mode could never leave it
     // (fmi2DoStep is refused there).
     let (mut instance, bytes) = cone_bytes();
-    let payload_start = 8 + 4 + 2 + Cone::description().guid.len() + 8;
+    let payload_start = forged::payload("Cone", &bytes).start;
     assert_eq!(
         bytes[payload_start], 2,
         "StepComplete comes first in the payload"

@@ -58,19 +58,9 @@ unsafe fn continuous(
     ints: &[(&str, i32)],
     reals: &[(&str, f64)],
 ) -> fmi2Component {
-    let guid = CString::new(model.guid()).expect("a GUID without NUL");
     // SAFETY: valid strings and callbacks (the caller's promise), arrays of the lengths passed.
     unsafe {
-        let c = fmi2Instantiate(
-            c"me-consistency".as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            ptr::null(),
-            cb,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
+        let c = instantiate(model, cb, fmi2Type_fmi2ModelExchange);
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(c), OK);
         for &(name, value) in ints {
@@ -85,6 +75,32 @@ unsafe fn continuous(
         assert_eq!(fmi2EnterContinuousTimeMode(c), OK);
         c
     }
+}
+
+/// A new instance of `model` as `fmu_type`, checked to be one.
+///
+/// # Safety
+/// `cb` must be valid callbacks that outlive the instance.
+unsafe fn instantiate(
+    model: &dyn Registered,
+    cb: &fmi2CallbackFunctions,
+    fmu_type: fmi2Type,
+) -> fmi2Component {
+    let guid = CString::new(model.guid()).expect("a GUID without NUL");
+    // SAFETY: valid strings; the callbacks are the caller's promise.
+    let c = unsafe {
+        fmi2Instantiate(
+            c"model-exchange".as_ptr(),
+            fmu_type,
+            guid.as_ptr(),
+            ptr::null(),
+            cb,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    c
 }
 
 /// The names of `model`'s continuous states and of their derivatives, in the state vector's
@@ -262,31 +278,12 @@ fn a_state_of_the_other_interface_is_refused_not_fatal() {
     // loop, in its FMU state; a Model Exchange instance (whose backlash model is an ODE)
     // refuses it with a message, in a state both interfaces have.
     let dog = dog();
-    let guid = CString::new(dog.guid()).expect("a GUID without NUL");
     let cb = common::callbacks(false);
-    let model = dog
-        .variables()
-        .iter()
-        .find(|v| v.name == "torque_transmission_model")
-        .expect("the transmission switch")
-        .value_reference;
-    // SAFETY: valid strings and callbacks (living across the instances), a writable state
-    // slot, live instances freed at the end.
+    let model = vr_of(dog, "torque_transmission_model");
+    // SAFETY: valid callbacks (living across the instances), a writable state slot, live
+    // instances freed at the end.
     unsafe {
-        let instance = |fmu_type| {
-            let c = fmi2Instantiate(
-                c"me-restore".as_ptr(),
-                fmu_type,
-                guid.as_ptr(),
-                ptr::null(),
-                &*cb,
-                0,
-                0,
-            );
-            assert!(!c.is_null());
-            c
-        };
-        let cs = instance(fmi2Type_fmi2CoSimulation);
+        let cs = instantiate(dog, &cb, fmi2Type_fmi2CoSimulation);
         assert_eq!(fmi2SetupExperiment(cs, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(cs), OK);
         assert_eq!(fmi2SetInteger(cs, &model, 1, &3), OK);
@@ -295,7 +292,7 @@ fn a_state_of_the_other_interface_is_refused_not_fatal() {
         assert_eq!(fmi2Terminate(cs), OK);
         let mut state: fmi2FMUstate = ptr::null_mut();
         assert_eq!(fmi2GetFMUstate(cs, &mut state), OK);
-        let me = instance(fmi2Type_fmi2ModelExchange);
+        let me = instantiate(dog, &cb, fmi2Type_fmi2ModelExchange);
         assert_eq!(fmi2SetFMUstate(me, state), fmi2Status_fmi2Error);
         let mut x = [0.0; 7];
         assert_eq!(

@@ -116,18 +116,15 @@ fn document<V: Default + 'static>(
         }
     }
     // ModelStructure indices are 1-based positions in ModelVariables.
-    let outputs: Vec<usize> = variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.meta.causality == Causality::Output)
-        .map(|(i, _)| i + 1)
-        .collect();
-    let inputs: Vec<usize> = variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.meta.causality == Causality::Input)
-        .map(|(i, _)| i + 1)
-        .collect();
+    let indices_of = |causality: Causality| -> Vec<usize> {
+        variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.meta.causality == causality)
+            .map(|(i, _)| i + 1)
+            .collect()
+    };
+    let (outputs, inputs) = (indices_of(Causality::Output), indices_of(Causality::Input));
     let index = |name: &str| {
         variables
             .iter()

@@ -12,7 +12,7 @@
 
 use crate::instance::{Experiment, Model};
 use crate::integrator::{
-    self, Dopri5, Exact, Hybrid, Indicators, MAX_INDICATORS, Rhs, Simulation, Transition,
+    self, Exact, Hybrid, Indicators, MAX_INDICATORS, Rhs, Simulation, Transition,
 };
 use crate::model_description::{
     DefaultExperiment, Description, ExchangeInfo, Knowns::These, ModelInfo,
@@ -1057,12 +1057,13 @@ impl Model for Cone {
         } else {
             ClutchMode::slipping(v.w_F_start - v.w_B_start)
         };
-        // Error weights from nominal values (temperature on its start value); angles, and the
-        // temperature where it is constant, are left out.
-        let rtol = experiment.tolerance;
-        let (w_tol, e_tol) = shaft_tolerances(rtol, v.w_B_start, v.w_F_start, v.J_B + v.J_F);
-        let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * v.temperature_start];
-        let in_norm = [false, false, true, true, true, p.thermal.is_some()];
+        let solver = shaft_solver(
+            experiment.tolerance,
+            (v.w_B_start, v.w_F_start),
+            v.J_B + v.J_F,
+            v.temperature_start,
+            p.thermal.is_some(),
+        );
         let sim = Simulation {
             sys: Clutch {
                 p,
@@ -1079,7 +1080,7 @@ impl Model for Cone {
             },
             t: experiment.start_time,
             x: [0.0, 0.0, v.w_B_start, v.w_F_start, 0.0, v.temperature_start],
-            solver: Dopri5::new(rtol, atol, in_norm),
+            solver,
             settled: None,
         };
         Ok(Cone { sim })

@@ -3,6 +3,7 @@
 //! and the rule.
 
 use crate::integrator::Hybrid;
+use crate::integrator::dopri5::Dopri5;
 use crate::physics::linkage::Trajectory;
 use crate::physics::table::{Extrapolation, Interpolation};
 use crate::variables::{EnumType, Num};
@@ -90,13 +91,27 @@ pub const fn pad<const K: usize>(v: [f64; K]) -> [f64; 10] {
     out
 }
 
-/// Absolute tolerances of the shaft states from nominal values: speeds on the scale of the
-/// initial speeds, energies on the scale of the initial kinetic energy (at least 1 rad/s and
-/// 1 J). Returns `(speed, energy)`.
-pub fn shaft_tolerances(rtol: f64, w_a: f64, w_b: f64, j_total: f64) -> (f64, f64) {
+/// The Dormand-Prince integrator of the shaft state (`friction_clutch::SHAFT_STATE`) at
+/// relative tolerance `rtol`, with absolute tolerances from nominal values: speeds on the
+/// scale of the initial speeds `w_a`, `w_b`, energies on the scale of the initial kinetic
+/// energy of the inertia `j_total` (at least 1 rad/s and 1 J), the temperature on its start
+/// value `temp`. The angles, and the temperature where it is constant (not `thermal`), are
+/// left out of the error norm.
+pub fn shaft_solver(
+    rtol: f64,
+    (w_a, w_b): (f64, f64),
+    j_total: f64,
+    temp: f64,
+    thermal: bool,
+) -> Dopri5<6> {
     let w_nominal = w_a.abs().max(w_b.abs()).max(1.0);
     let e_nominal = (0.5 * j_total * w_nominal * w_nominal).max(1.0);
-    (rtol * w_nominal, rtol * e_nominal)
+    let (w_tol, e_tol) = (rtol * w_nominal, rtol * e_nominal);
+    Dopri5::new(
+        rtol,
+        [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
+        [false, false, true, true, true, thermal],
+    )
 }
 
 /// An enumeration parameter's value as its item index (0-based), or the error naming it.

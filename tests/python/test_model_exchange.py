@@ -42,6 +42,7 @@ from test_cone_acceptance import (F1_INPUTS, F1_PARAMS, F2_PARAMS, F4_PARAMS, F4
                                   F5_PARAMS, F6_VISC_PARAMS, F6_VISC_ROWS, VISC_PARAMS, f1_exact,
                                   f5_exact, held_inputs)
 from test_cone_configurations import F3_INPUTS, F3_PARAMS, LINKAGE_PARAMS, linkage_push
+from test_dog_dynamic import B, BACKLASH, MODAL  # half the default backlash; model values
 from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, PORT_PARAMS, PS_STOP,
                                  PUSH, PUSH_TL, SLIP_CASES, SLIP_DPHI0, SLIP_TORQUES, SLIP_X,
                                  BALANCE_RUNS, HEAT_PARAMS, HEAT_ROWS, STEP_RUNS, THERMAL_INPUTS,
@@ -52,7 +53,6 @@ from test_dog_acceptance import (FCA_PARAMS, J_H as J_H_DOG, J_R as J_R_DOG, POR
 OUTPUTS = ["w_B", "w_F", "w", "E_loss", "T", "tau", "mode", "locked", "P_loss", "der(w_B)",
            "der(E_loss)"]
 FIXED, VELOCITY, TEMPERATURE, TEMPERATURE_VELOCITY = 1, 2, 3, 4  # FrictionModel
-BACKLASH, MODAL = 3, 4  # TorqueTransmissionModel
 CONSERVING_PORT = 2  # ShiftLinkageModel
 
 
@@ -373,7 +373,6 @@ def test_dog_modal_model_matches_co_simulation(dog_fmu_path):
 # four models): Model Exchange against Co-Simulation, whose exactness those modules prove
 # against closed forms, with the inputs as Co-Simulation holds them over each step (`dog_table`:
 # the temperature rise's ramp is the one input that is not constant between input events).
-B = 5.0 * math.pi / 180  # half the default backlash
 BACKLASH_PORT = dict(torque_transmission_model=BACKLASH, shift_linkage_model=CONSERVING_PORT)
 TM_SIGNAL = dict(TM_PARAMS, two_mode_shift_linkage_model=2, w_R_start=10.0, w_H_start=10.2,
                  delta_phi_start=-0.2)
@@ -637,27 +636,28 @@ EULER_STATES = {"Dog": ("w_R", "w_H", "phi_R", "phi_H", "E_loss", "T"),
                 "Cone": ("w_B", "w_F", "phi_B", "phi_F", "E_loss", "T")}
 
 
-def assert_euler_converges(runner, fmu, params, table, stop, h):
+def assert_euler_converges(runner, params, table, stop, h):
     cs_log = []
     cs = runner.simulate(params, table, h, stop, log=cs_log)
     events = [e[0] for e in logged_events(cs_log)]
+    t = cs["time"]
+    apart = apart_from(t, events, 2 * h / 4)
+    assert np.count_nonzero(apart) >= 10
+    states = EULER_STATES[runner.fmu_path.stem]
     errors = {}
     for h_e in (h / 4, h / 16):
         me = fmpy.simulate_fmu(runner.unzipdir, model_description=runner.model_description,
                                fmi_type="ModelExchange", solver="Euler", step_size=h_e,
                                output_interval=h_e, start_values=dict(params), input=table,
                                stop_time=stop, record_events=False)
-        rows = np.rint(cs["time"] / h_e).astype(int)
-        assert np.allclose(me["time"][rows], cs["time"], rtol=0, atol=1e-9)
-        apart = apart_from(cs["time"], events, 2 * h / 4)
-        assert np.count_nonzero(apart) >= 10
-        errors[h_e] = {q: np.max(np.abs(me[q][rows] - cs[q])[apart]) for q in EULER_STATES[fmu]}
-    t = cs["time"]
-    near = ~apart_from(t, events, 2 * h / 4)
+        rows = np.rint(t / h_e).astype(int)
+        assert np.allclose(me["time"][rows], t, rtol=0, atol=1e-9)
+        errors[h_e] = {q: np.max(np.abs(me[q][rows] - cs[q])[apart]) for q in states}
+    near = ~apart
     smooth = ~(near[:-1] | near[1:])
     for e in events:
         smooth &= ~((t[:-1] <= e) & (e <= t[1:]))
-    for q in EULER_STATES[fmu]:
+    for q in states:
         scale = max(1.0, np.max(np.abs(cs[q])))
         # The total variation of the state's rate between events and across them, and the
         # largest jump it makes at an event (a merge's loss).
@@ -672,7 +672,7 @@ def assert_euler_converges(runner, fmu, params, table, stop, h):
 @pytest.mark.parametrize("name", [n for n in DOG_CASES if "backlash" not in n])
 def test_dog_cases_with_euler_converge_to_co_simulation(dog, name):
     params, rows, stop, h = DOG_CASES[name]
-    assert_euler_converges(dog, "Dog", params, dog_table(dog, rows, h, stop), stop, h)
+    assert_euler_converges(dog, params, dog_table(dog, rows, h, stop), stop, h)
 
 
 # The Cone's acceptance cases that the closed-form tests above leave out (test_cone_acceptance.py,
@@ -700,19 +700,19 @@ def test_cone_model_exchange_matches_co_simulation(cone, name):
 def test_dog_balance_runs_with_euler_converge_to_co_simulation(dog, name):
     params, rows, stop, _ = BALANCE_RUNS[name]
     table = held_table(dog, dog.input_table(*rows), 1e-3, stop)
-    assert_euler_converges(dog, "Dog", params, table, stop, 1e-3)
+    assert_euler_converges(dog, params, table, stop, 1e-3)
 
 
 @pytest.mark.parametrize("name", RUNS)
 def test_cone_friction_models_with_euler_converge_to_co_simulation(cone, name):
-    assert_euler_converges(cone, "Cone", RUNS[name], cone.input_table((0.0, INPUTS)), 1.0, 1e-3)
+    assert_euler_converges(cone, RUNS[name], cone.input_table((0.0, INPUTS)), 1.0, 1e-3)
 
 
 @pytest.mark.parametrize("name", CONE_CASES)
 def test_cone_cases_with_euler_converge_to_co_simulation(cone, name):
     params, rows, stop = CONE_CASES[name]
     table = held_table(cone, cone.input_table(*rows), 1e-3, stop)
-    assert_euler_converges(cone, "Cone", params, table, stop, 1e-3)
+    assert_euler_converges(cone, params, table, stop, 1e-3)
 
 
 @pytest.mark.parametrize("name", [n for n in scenarios.names() if n != "rattle"])
@@ -721,7 +721,7 @@ def test_scenarios_with_euler_converge_to_co_simulation(cone, dog, name):
     h, stop = scenario["output_interval"], scenario["stop_time"]
     runner = dog if scenario["fmu"] == "Dog" else cone
     table = held_table(runner, scenarios.read_input(name), h, stop)
-    assert_euler_converges(runner, scenario["fmu"], scenario["start_values"], table, stop, h)
+    assert_euler_converges(runner, scenario["start_values"], table, stop, h)
 
 
 def test_both_fmus_declare_their_states(cone_fmu_path, dog_fmu_path):

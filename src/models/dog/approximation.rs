@@ -15,9 +15,7 @@
 //! use `k_hard_stop` and `c_hard_stop`.
 
 use crate::instance::Experiment;
-use crate::integrator::{
-    Dopri5, Exact, Hybrid, Indicators, Rhs, Simulation, StepError, Transition,
-};
+use crate::integrator::{Exact, Hybrid, Indicators, Rhs, Simulation, StepError, Transition};
 use crate::physics::friction::{self, ClutchMode, Contact};
 use crate::physics::linkage::{self, Trajectory};
 use crate::physics::shafts::Shafts;
@@ -556,8 +554,6 @@ pub(super) fn configure(
     let temperature = positive("temperature_start", v.temperature_start)?;
     let thermal = matches!(p.max_torque, MaxTorque::Thermal { .. });
     let rtol = experiment.tolerance;
-    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-    let atol = [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temperature];
     let x_e0 = p.geometry.dir * v.delta_p_start;
     Ok(Simulation {
         sys: Clutch {
@@ -581,7 +577,7 @@ pub(super) fn configure(
         },
         t: experiment.start_time,
         x: [0.0, phi_h, w_r, w_h, 0.0, temperature],
-        solver: Dopri5::new(rtol, atol, [false, false, true, true, true, thermal]),
+        solver: shaft_solver(rtol, (w_r, w_h), v.J_R + v.J_H, temperature, thermal),
         settled: None,
     })
 }

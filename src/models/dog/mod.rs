@@ -368,12 +368,7 @@ fn write_rates(dx: &[f64; state::NX], linkage: (f64, f64), v: &mut DogVariables)
 /// in its error norm, the angles and the constant temperature not (in Model Exchange these set
 /// the states' nominals).
 fn shaft_solver(rtol: f64, (w_r, w_h): (f64, f64), v: &DogVariables, temp: f64) -> Dopri5<6> {
-    let (w_tol, e_tol) = shaft_tolerances(rtol, w_r, w_h, v.J_R + v.J_H);
-    Dopri5::new(
-        rtol,
-        [0.0, 0.0, w_tol, w_tol, e_tol, rtol * temp],
-        [false, false, true, true, true, false],
-    )
+    shared::shaft_solver(rtol, (w_r, w_h), v.J_R + v.J_H, temp, false)
 }
 
 /// The two shafts of `v`, checked.

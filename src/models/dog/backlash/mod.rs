@@ -449,10 +449,17 @@ impl DynamicBacklash {
         }
     }
 
-    /// The contact torque on the hub.
-    fn torque(&self) -> f64 {
+    /// The linkage state of Model Exchange: the conserving port's position (0 where `x_S`
+    /// prescribes the linkage).
+    fn linkage_state(&self) -> f64 {
+        self.p.port.map_or(0.0, |_| self.link.x_e)
+    }
+
+    /// The contact torque on the hub at relative state `rel` (in the latched gap while
+    /// engaged), in the current discrete state.
+    fn torque_at(&self, rel: Relative) -> f64 {
         match self.mode {
-            Mode::Engaged { regime, .. } => -self.p.law.torque(regime, self.s.rel),
+            Mode::Engaged { regime, .. } => -self.p.law.torque(regime, rel),
             _ => 0.0,
         }
     }
@@ -460,7 +467,7 @@ impl DynamicBacklash {
     /// The tooth friction on the linkage now (none while the teeth carry no torque).
     fn friction(&self) -> Friction {
         match &self.p.port {
-            Some(port) => port.friction(self.torque()),
+            Some(port) => port.friction(self.torque_at(self.s.rel)),
             None => Friction::NONE,
         }
     }
@@ -468,12 +475,10 @@ impl DynamicBacklash {
     /// What the teeth and the linkage exert at relative state `rel` (in the latched gap while
     /// engaged) and linkage position `x_e`, in the current discrete state.
     fn contact(&self, rel: Relative, x_e: f64) -> Contact {
-        let (tau, damper) = match self.mode {
-            Mode::Engaged { regime, .. } => (
-                -self.p.law.torque(regime, rel),
-                self.p.law.damper_power(regime, rel),
-            ),
-            _ => (0.0, 0.0),
+        let tau = self.torque_at(rel);
+        let damper = match self.mode {
+            Mode::Engaged { regime, .. } => self.p.law.damper_power(regime, rel),
+            _ => 0.0,
         };
         let Some(port) = &self.p.port else {
             return Contact {
@@ -512,11 +517,11 @@ impl DynamicBacklash {
         [w_r, w_h, a_r, a_h, c.p_loss, 0.0]
     }
 
-    /// Writes what follows from the discrete state, the relative state `rel` and the linkage
-    /// position `x_e` into `v` (after the shafts' speeds): the torque, the linkage's outputs,
-    /// the modes, the losses, and the state derivatives ([`DynamicBacklash::rates`], the
-    /// linkage's speed where it moves by its own dynamics).
-    fn write_teeth(&self, rel: Relative, x_e: f64, v: &mut DogVariables) {
+    /// Writes what follows from the discrete state, the shafts' speeds `w_r`, `w_h`, the
+    /// relative state `rel` and the linkage position `x_e` into `v`: the torque, the
+    /// linkage's outputs, the modes, the losses, and the state derivatives
+    /// ([`DynamicBacklash::rates`], the linkage's speed where it moves by its own dynamics).
+    fn write_teeth(&self, (w_r, w_h): (f64, f64), rel: Relative, x_e: f64, v: &mut DogVariables) {
         let c = self.contact(rel, x_e);
         v.tau = c.tau;
         v.X = self.p.geometry.dir * x_e;
@@ -535,11 +540,7 @@ impl DynamicBacklash {
         // The shafts turn together (up to the contact deflection) while the teeth push.
         v.locked = v.mode == 3;
         (v.F_linkage, v.P_loss) = (c.f_linkage, c.p_loss);
-        let linkage = match self.p.port {
-            Some(_) => (x_e, c.v_e),
-            None => (0.0, 0.0),
-        };
-        write_rates(&self.rates(&c, v.w_R, v.w_H), linkage, v);
+        write_rates(&self.rates(&c, w_r, w_h), (self.linkage_state(), c.v_e), v);
     }
 
     /// Whether the linkage overlaps the teeth by `z`: with the conserving port not while it
@@ -933,7 +934,7 @@ impl Running<DogVariables> for DynamicBacklash {
         v.dphi = dphi;
         v.E_loss = s.e_loss;
         v.T = v.temperature_start;
-        self.write_teeth(s.rel, self.x_e(), v);
+        self.write_teeth((v.w_R, v.w_H), s.rel, self.x_e(), v);
     }
 
     /// The shafts need no numerical integrator; the latched linkage's integrator steps.

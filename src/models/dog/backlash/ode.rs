@@ -130,7 +130,8 @@ impl System<NX> for Ode {
         write_shafts(x, v);
         v.E_loss = x[E_LOSS];
         v.T = x[TEMP];
-        self.m.write_teeth(self.relative(x), self.m.x_e(), v);
+        self.m
+            .write_teeth((x[W_R], x[W_H]), self.relative(x), self.m.x_e(), v);
     }
 
     fn discrete(&self) -> Teeth {
@@ -141,12 +142,8 @@ impl System<NX> for Ode {
         self.m.install_teeth(teeth)
     }
 
-    /// The conserving port's position (0 where `x_S` prescribes the linkage).
     fn linkage_state(&self, _t: f64) -> f64 {
-        match self.m.p.port {
-            Some(_) => self.m.link.x_e,
-            None => 0.0,
-        }
+        self.m.linkage_state()
     }
 
     fn linkage_rate(&self, _t: f64, x: &[f64; NX]) -> f64 {
